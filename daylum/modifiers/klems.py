@@ -4,11 +4,14 @@
 rbdif gbdif bbdif rtdif gtdif btdif``. Local frame: z along the surface normal (the front
 side), x = normalize(up x z), y = z x x (up = ux uy uz, expressions in funcfile, with the
 transform). Both directions point away from the surface: l towards the light, v towards the
-viewer. The value is the entry [patch(l), patch(v)] of the block "Reflection/Transmission
-Front/Back" (front: light on the normal side) of the "Visible" data (grey),
-where a direction's patch uses theta = acos|z| and its azimuth, reversed for v (so that the
-matrix diagonal is the mirror / straight-through direction). These are the conventions of
-real rtrace on files made by Radiance's bsdf2klems (tests/modifiers/test_klems.py). The extra
+viewer. The value is the entry [patch(l), patch(v)] (row, column of the ScatteringData
+text) of the block chosen by the sides: light in front and viewer behind "Transmission
+Front", light behind and viewer in front "Transmission Back", both in front "Reflection
+Back", both behind "Reflection Front" (Radiance takes the file's front as the side away from
+the normal and evaluates with the view direction as the incident one; for transmission the
+two swaps cancel). A direction's patch uses theta = acos|z| and its azimuth, reversed (+180
+degrees) for v. These are real rtrace's conventions, found with random matrices where every
+entry differs (tests/modifiers/test_klems.py). The extra
 diffuse arguments add Lambertian front/back reflection and transmission. Tensor-tree data
 is refused (``daylum.modifiers.bsdf``). Sampling is cosine-weighted on the reflected or
 transmitted side (patch-importance sampling is future work); ``thick`` is ignored and shadow
@@ -150,7 +153,7 @@ class KlemsMaterial:
         out = np.zeros(len(wl))
         lf = wl[:, 2] > 0
         vf = vl[:, 2] > 0
-        for name, sel in (("Reflection Front", lf & vf), ("Reflection Back", ~lf & ~vf),
+        for name, sel in (("Reflection Back", lf & vf), ("Reflection Front", ~lf & ~vf),
                           ("Transmission Front", lf & ~vf), ("Transmission Back", ~lf & vf)):
             j = np.flatnonzero(sel)
             if len(j) == 0 or name not in self.data.blocks:

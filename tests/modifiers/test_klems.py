@@ -1,23 +1,80 @@
-"""BSDF with Klems matrices, made by real Radiance (bsdf2klems from a .cal BSDF), against
-rtrace -ab 0 on the same file.
+"""BSDF with Klems matrices against rtrace -ab 0 on the same XML file.
 
-A Klems BSDF window lit by the sun is seen from the front (reflection) and from the back
-(transmission), also with the surface turned over (light arriving on the back): the radiance
-is f(patch(light), patch(view)) * E_sun * cos. rtrace runs with -ss 0 (its specular
-sampling otherwise makes this direct term move by about 5 % from run to run); its estimate
-still differs from the plain patch value by up to 8 % on some rays, so the check is 10 %; a
-wrong patch convention (transposed matrix, azimuth not reversed) is off by 40 % to 5x on
-the same rays."""
+A Klems BSDF surface lit by the sun is seen from either side: the radiance is
+L = f(patch(light), patch(view)) * E_sun * |cos(light)| with E_sun = 1000 * omega_sun. The
+sun sits at a patch centre so its 0.5 degree disc lies inside one patch (rtrace evaluates the
+BSDF at the disc centre only, daylum over the disc; a disc across a patch boundary mixes two
+patches). With random matrices (every entry different) any wrong block, transposition or
+azimuth convention is off by a large factor; the right one agrees to sampling noise.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from tests.modifiers.helpers import SUN, daylum_radiance, rtrace, write
+from tests.modifiers.helpers import daylum_radiance, rtrace, write
+from tests.modifiers.klems_xml import N, patch_centres, write_klems
 
 BSDF_FUNC = ("bf(ix,iy,iz,ox,oy,oz) = if(iz*oz, 0.05/PI + 0.15*exp(-0.8*((ix+ox)^2"
              "+(iy+oy-0.3)^2+(iy-oy)^2)), 0.03/PI + 0.2*exp(-0.8*((ix+ox-0.2)^2+(iy+oy)^2)));")
+BLOCKS = ("Transmission Front", "Transmission Back", "Reflection Front", "Reflection Back")
+UP = np.array([0.0, 1.0, 0.0])
+
+
+def _frame(normal):
+    z = np.asarray(normal, float)
+    x = np.cross(UP, z)
+    x /= np.linalg.norm(x)
+    return x, np.cross(z, x), z
+
+
+def _sun(normal, patch, side):
+    """Sun block at the centre of Klems patch ``patch``, in front (+1) or behind (-1)."""
+    x, y, z = _frame(normal)
+    c = patch_centres()[patch]
+    d = c[0] * x + c[1] * y + side * c[2] * z
+    return (f"void light solar 0 0 3 1000 1000 1000\n"
+            f"solar source sun 0 0 4 {d[0]:.12g} {d[1]:.12g} {d[2]:.12g} 0.5\n"), abs(c[2])
+
+
+def _rays(normal, seed=1, n=16):
+    rng = np.random.default_rng(seed)
+    x, y, z = _frame(normal)
+    rays = []
+    for k in range(n):
+        t = np.radians(rng.uniform(3, 80))
+        ph = rng.uniform(0, 2 * np.pi)
+        s = 1 if k < n // 2 else -1            # viewer in front or behind
+        v = np.sin(t) * np.cos(ph) * x + np.sin(t) * np.sin(ph) * y + s * np.cos(t) * z
+        P = np.array([rng.uniform(-1, 1), rng.uniform(-1, 1), 0])
+        rays.append([*(P + 3 * v), *(-v)])
+    return np.array(rays)
+
+
+POLY = {+1: "m polygon p 0 0 12 -3 -3 0  3 -3 0  3 3 0  -3 3 0\n",
+        -1: "m polygon p 0 0 12 -3 -3 0  -3 3 0  3 3 0  3 -3 0\n"}
+
+
+@pytest.fixture(scope="module")
+def random_klems(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("klems_random")
+    rng = np.random.default_rng(7)
+    write_klems(folder / "k.xml", {b: rng.uniform(0.02, 0.3, (N, N)) for b in BLOCKS})
+    return folder
+
+
+@pytest.mark.parametrize("facing, side, patch", [(+1, +1, 37), (+1, -1, 12), (-1, +1, 70),
+                                                 (-1, -1, 101)])
+def test_random_klems_matrix_vs_rtrace(random_klems, radiance, facing, side, patch):
+    """Every block, both sides, light in front or behind: daylum = rtrace within 0.5 %."""
+    sun, _ = _sun((0, 0, facing), patch, side)
+    write(random_klems, {"s.rad": sun + "void BSDF m 6 0 k.xml 0 1 0 .\n0\n0\n" + POLY[facing]})
+    rays = _rays((0, 0, facing), seed=patch)
+    ref = rtrace(radiance, random_klems, "s.rad", rays, "-ss", "0", "-st", "1")[:, 1]
+    got, err = daylum_radiance(random_klems, "s.rad", rays, samples=4)
+    assert np.all(ref > 0)
+    assert np.all(np.abs(got[:, 1] / ref - 1) < 0.005), got[:, 1] / ref
 
 
 @pytest.fixture(scope="module")
@@ -40,26 +97,13 @@ def klems_file(tmp_path_factory, radiance):
     return folder
 
 
-def _rays(seed=1):
-    rng = np.random.default_rng(seed)
-    rays = []
-    for k in range(8):
-        t = np.radians(rng.uniform(5, 70))
-        ph = rng.uniform(0, 2 * np.pi)
-        v = np.array([np.sin(t) * np.cos(ph), np.sin(t) * np.sin(ph), np.cos(t)])
-        v[2] *= 1 if k < 4 else -1            # viewer above (reflection) or below
-        P = np.array([rng.uniform(-1, 1), rng.uniform(-1, 1), 0])
-        rays.append([*(P + 3 * v), *(-v)])
-    return np.array(rays)
-
-
-@pytest.mark.parametrize("flip", [False, True])
-def test_klems_bsdf_direct_vs_rtrace(klems_file, radiance, flip):
-    poly = "m polygon p 0 0 12 -3 -3 0  -3 3 0  3 3 0  3 -3 0\n" if flip else \
-        "m polygon p 0 0 12 -3 -3 0  3 -3 0  3 3 0  -3 3 0\n"
-    write(klems_file, {"s.rad": SUN + "void BSDF m 6 0 k.xml 0 1 0 .\n0\n0\n" + poly})
-    rays = _rays()
-    ref = rtrace(radiance, klems_file, "s.rad", rays, "-ss", "0")[:, 1]
+@pytest.mark.parametrize("facing", [+1, -1])
+def test_bsdf2klems_file_vs_rtrace(klems_file, radiance, facing):
+    """A file made by Radiance's own bsdf2klems (smooth BSDF): within 0.5 % of rtrace."""
+    sun, _ = _sun((0, 0, facing), 45, +1)
+    write(klems_file, {"s.rad": sun + "void BSDF m 6 0 k.xml 0 1 0 .\n0\n0\n" + POLY[facing]})
+    rays = _rays((0, 0, facing), n=8)
+    ref = rtrace(radiance, klems_file, "s.rad", rays, "-ss", "0", "-st", "1")[:, 1]
     got = daylum_radiance(klems_file, "s.rad", rays, samples=4)[0][:, 1]
     assert np.all(ref > 0)
-    assert np.all(np.abs(got / ref - 1) < 0.10), got / ref
+    assert np.all(np.abs(got / ref - 1) < 0.005), got / ref
