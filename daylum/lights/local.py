@@ -1,8 +1,12 @@
-"""Local (surface) light sources: area sampling of polygons, rings, cylinders; cone of spheres.
+"""Local (surface) light sources: polygons and meshes (area or solid angle), rings (area),
+spheres (cone of directions), cones, cups, cylinders, tubes and bubbles (``quadric``).
 
-Each source is one surface whose material is light, spotlight, illum, or glow with maxrad > 0.
-Sampling returns, for points x, a direction to a point y on the source, the distance, the
-solid-angle pdf and the geometric data needed for emission (y and the source normal at y).
+Each source is one surface whose material is light, spotlight, illum, or glow with maxrad > 0;
+an instanced surface is one source per placed copy, in world coordinates, with its spotlight
+direction and glow radius transformed as ``xform`` would write them (direction rotated and
+scaled, so the focal distance scales; maxrad scaled). Sampling returns, for points x, a
+direction to a point y on the source, the distance, the solid-angle pdf and the geometric data
+needed for emission (y and the source's front normal at y).
 """
 
 from __future__ import annotations
@@ -11,7 +15,9 @@ import numpy as np
 
 from daylum.trace.sampling import dot, uniform_cone
 
-SAMPLEABLE = ("polygon", "mesh", "sphere", "ring", "cylinder")
+SAMPLEABLE = ("polygon", "mesh", "sphere", "bubble", "ring", "cone", "cup", "cylinder", "tube")
+#: the cone family and its front side (+1 outward, -1 inward)
+CONE_SIGN = {"cone": 1.0, "cylinder": 1.0, "cup": -1.0, "tube": -1.0}
 #: polygons seen under more than this solid angle (sr) are sampled by solid angle
 SOLID_MIN = 0.05
 #: polygons with more triangles than this are always area sampled
@@ -21,21 +27,36 @@ SOLID_MAX_TRIS = 16
 class LocalSource:
     """One emitting surface prepared for sampling.
 
-    surf : geometry surface index; mat : material id; kind : primitive type; area : m^2.
+    surf : geometry surface index; mat : material id; kind : primitive type; area : m^2;
+    aim (3,) unit spotlight axis, flen its focal distance, maxrad the glow radius (world).
     """
 
-    def __init__(self, gs, mat: int):
+    def __init__(self, gs, mat: int, mats=None):
         self.surf = gs.index
         self.mat = mat
         self.kind = gs.kind
         shape = gs.shape if hasattr(gs, "shape") else gs.local
         self.shape = shape
         self.area = float(shape.area)
+        self._world_params(gs, mats)
+        self.quad = None
+        self._tset = None
         if self.kind in ("polygon", "mesh"):
             self.tris = np.asarray(shape.triangles, float)
             a = np.asarray(shape.tri_areas, float)
             self.cdf = np.cumsum(a) / a.sum()
             self.tri_n = np.asarray(shape.tri_normals, float)
+            # a mesh that is not flat may hide parts of itself (one surface for shadow rays)
+            self.curved = self.kind == "mesh" and float(np.ptp(self.tri_n, axis=0).max()) > 1e-9
+        elif self.kind in CONE_SIGN:
+            from daylum.lights.quadric import ConeFamily
+
+            self.quad = ConeFamily(shape.p0, shape.p1, shape.r0, shape.r1, CONE_SIGN[self.kind],
+                                   self.area)
+        elif self.kind == "bubble":
+            from daylum.lights.quadric import Bubble
+
+            self.quad = Bubble(shape.centre, shape.radius)
         elif self.kind == "sphere":
             self.c = np.asarray(shape.centre, float)
             self.r = float(shape.radius)
@@ -43,10 +64,20 @@ class LocalSource:
             self.c = np.asarray(shape.centre, float)
             self.n = np.asarray(shape.normal, float)
             self.r0, self.r1 = float(shape.r0), float(shape.r1)
-        elif self.kind == "cylinder":
-            self.p0 = np.asarray(shape.p0, float)
-            self.p1 = np.asarray(shape.p1, float)
-            self.r = float(shape.r0)
+
+    def _world_params(self, gs, mats) -> None:
+        aim, flen, maxrad = np.zeros(3), 0.0, 0.0
+        if mats is not None:
+            aim = np.asarray(mats.spot_aim[self.mat], float) * float(mats.spot_flen[self.mat])
+            maxrad = float(mats.maxrad[self.mat])
+        M = getattr(gs, "matrix", None)
+        if M is not None:  # as xform writes an instanced file out flat
+            aim = np.asarray(M, float)[:3, :3] @ aim
+            maxrad *= float(gs.scale)
+        flen = float(np.linalg.norm(aim))
+        self.aim = aim / flen if flen > 0 else aim
+        self.flen = flen
+        self.maxrad = maxrad
 
     # ------------------------------------------------------------------------------------
     def sample(self, x: np.ndarray, u1, u2, u3):
@@ -56,8 +87,13 @@ class LocalSource:
         the sample is useless), y (n, 3), ny (n, 3) outward/front normal at y.
         """
         n = len(x)
+        if self.quad is not None:
+            return self.quad.sample(x, u1, u2)
         if self.kind == "sphere":
             return self._sample_sphere(x, u1, u2)
+        if self.kind == "mesh" and self.curved:
+            wi, d, pdf, y, ny = self._sample_area(x, u1, u2, u3)
+            return wi, d, np.where(self._hidden(x, wi, d, y), 0.0, pdf), y, ny
         if self.kind in ("polygon", "mesh"):
             om = self._omegas(x)
             if om is not None:
@@ -141,17 +177,6 @@ class LocalSource:
             ta, sa = frame(np.ascontiguousarray(nn))
             y = self.c + (r * np.cos(phi))[:, None] * ta + (r * np.sin(phi))[:, None] * sa
             ny = nn
-        elif self.kind == "cylinder":
-            ax = self.p1 - self.p0
-            ln = np.linalg.norm(ax)
-            a = ax / ln
-            from daylum.trace.sampling import frame
-
-            aa = np.broadcast_to(a, (n, 3)).copy()
-            ta, sa = frame(aa)
-            phi = 2 * np.pi * u2
-            ny = np.cos(phi)[:, None] * ta + np.sin(phi)[:, None] * sa
-            y = self.p0 + (u1 * ln)[:, None] * a + self.r * ny
         else:  # pragma: no cover - filtered by SAMPLEABLE
             raise ValueError(self.kind)
         v = y - x
@@ -161,6 +186,16 @@ class LocalSource:
         with np.errstate(divide="ignore", invalid="ignore"):
             pdf = np.where(cosl > 1e-9, d * d / (self.area * cosl), 0.0)
         return wi, d, pdf, y, ny
+
+    def _hidden(self, x, wi, d, y) -> np.ndarray:
+        """True (n,) where another part of this (curved) mesh lies between x and y."""
+        if self._tset is None:
+            from daylum.geometry.triangles import TriangleSet
+
+            self._tset = TriangleSet(self.tris, np.zeros(len(self.tris), np.int32),
+                                     normals=self.tri_n)
+        tmax = d * (1 - 1e-6) - 4 * self._tset.eps_at(y)
+        return self._tset.occluded(x, wi, np.zeros(len(x)), np.maximum(tmax, 0.0))
 
     def _sample_sphere(self, x, u1, u2):
         v = self.c - x
@@ -182,6 +217,8 @@ class LocalSource:
 
     def pdf(self, x: np.ndarray, wi: np.ndarray, dist: np.ndarray, ny: np.ndarray) -> np.ndarray:
         """Solid-angle pdf (n,) of sampling the point at distance dist along wi from x."""
+        if self.quad is not None:
+            return self.quad.pdf(x, wi, dist, ny)
         if self.kind == "sphere":
             dc = np.linalg.norm(self.c - x, axis=1)
             sin2 = np.clip((self.r / np.maximum(dc, 1e-300)) ** 2, 0, 1)

@@ -16,9 +16,11 @@ SPATIAL_MAX = 64
 class LightTable:
     """Everything the tracer needs to sample light directly.
 
-    local : list of LocalSource; light_of_surf (nsurf,) int index into ``local`` (-1: not a
-    directly sampled source); sel_p (k,) selection probabilities by power for one-of-many
-    sampling; distant : DistantSet; sky : SkyMap or None; portals : Portals or None.
+    local : list of LocalSource (one per emitting surface, instanced copies included);
+    light_of_surf (nsurf,) int index into ``local`` (-1: not a directly sampled source);
+    src_maxrad (k,) glow radius and src_aim (k, 3) spotlight axis of each source (world);
+    sel_p (k,) selection probabilities by power for one-of-many sampling;
+    distant : DistantSet; sky : SkyMap or None; portals : Portals or None.
     """
 
     def __init__(self, mats, local, nsurf, distant, sky, portals, virtual=(), diffusers=None):
@@ -37,6 +39,9 @@ class LightTable:
         self._power = power
         self._centre = np.array([_centre(s) for s in local]).reshape(-1, 3)
         self._near2 = np.array([s.area for s in local])
+        #: per source, in world coordinates (instanced copies as xform writes them)
+        self.src_maxrad = np.array([s.maxrad for s in local], float)
+        self.src_aim = np.array([s.aim for s in local], float).reshape(-1, 3)
         self.distant = distant
         self.virtual = list(virtual)
         self.virtual_of_surf: dict[int, list[int]] = {}
@@ -82,8 +87,8 @@ def _centre(src: LocalSource) -> np.ndarray:
     sh = src.shape
     if src.kind in ("polygon", "mesh"):
         return np.average(src.tris.mean(axis=1), axis=0, weights=np.asarray(sh.tri_areas))
-    if src.kind == "cylinder":
-        return 0.5 * (src.p0 + src.p1)
+    if sh.p0 is not None:  # cone, cup, cylinder, tube
+        return 0.5 * (np.asarray(sh.p0, float) + np.asarray(sh.p1, float))
     return np.asarray(sh.centre, float)
 
 
@@ -104,7 +109,7 @@ def build_lights(scene, geom, mats) -> LightTable:
         is_src = k in (kinds.LIGHT, kinds.SPOT, kinds.ILLUM) or (
             k == kinds.GLOW and mats.maxrad[m] > 0)
         if is_src and gs.kind in SAMPLEABLE and float(gs.area) > 0:
-            local.append(LocalSource(gs, int(m)))
+            local.append(LocalSource(gs, int(m), mats))
     distant = None
     sky = None
     portals = None

@@ -46,10 +46,11 @@ def distant_hits(ctx, S: dict, out: np.ndarray) -> None:
         pl = 1.0 / ds.omega[np.maximum(src, 0)]
         pb = S["pdf"]
         w = np.where(light, np.where(delta | prim, 1.0, mis(pb, pl)), w)
-        # the sun seen in one mirror is counted by its virtual source
+        # the sun seen in one mirror or through one prism (after a diffuse event) is counted
+        # by its virtual source
         vm = S["vm"]
         for v in ctx.lights.virtual:
-            w = np.where(light & delta & (vm == v.surf) & (src == v.sun), 0.0, w)
+            w = np.where(light & delta & (vm == v.key) & (src == v.sun), 0.0, w)
     glow = has & (kind == kinds.GLOW)
     if np.any(glow):
         visible = (maxrad >= 0) | prim
@@ -81,19 +82,24 @@ def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
     delta = S["delta"] | prim
     dist = np.linalg.norm(H.P - S["prev"], axis=1)
     maxrad = mats.maxrad[m]
+    src = lights.light_of_surf[H.surf]
+    sampled = src >= 0
     # which hits count, before MIS
     count = front.copy()
     spot = k == kinds.SPOT
     if np.any(spot):
-        cone = -np.einsum("ij,ij->i", D, mats.spot_aim[m]) >= mats.spot_cos[m]
+        # a sampled source's own axis (an instanced copy's is turned with its instance)
+        aim = np.where(sampled[:, None], lights.src_aim[np.maximum(src, 0)], mats.spot_aim[m]) \
+            if lights.nlocal else mats.spot_aim[m]
+        cone = -np.einsum("ij,ij->i", D, aim) >= mats.spot_cos[m]
         count &= ~spot | cone
     glow = k == kinds.GLOW
     count &= ~glow | (maxrad >= 0) | prim
     if not np.any(count):
         return
-    src = lights.light_of_surf[H.surf]
-    sampled = src >= 0
     # a glow is a direct source only within maxrad of the point that would have sampled it
+    if lights.nlocal:
+        maxrad = np.where(sampled, lights.src_maxrad[np.maximum(src, 0)], maxrad)
     sampled &= ~glow | (dist <= maxrad)
     w = np.ones(len(m))
     shared = count & sampled & ~delta

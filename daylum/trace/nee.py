@@ -43,18 +43,21 @@ def local_emission(mats, src, wi, dist, y, ny):
         Le *= chain_colour(mats, chain, np.full(len(wi), src.surf), y, wi, ny, dist)
     front = dot(wi, ny) < 0
     ok = front
+    # the axis and radius of this source in world coordinates (an instanced copy's own)
     if k == kinds.SPOT:
-        ok = ok & (-(wi @ mats.spot_aim[m]) >= mats.spot_cos[m])
+        ok = ok & (-(wi @ src.aim) >= mats.spot_cos[m])
     if k == kinds.GLOW:
-        ok = ok & (dist <= mats.maxrad[m])
+        ok = ok & (dist <= src.maxrad)
     return np.where(ok[:, None], Le, 0.0)
 
 
-def spot_factor(mats, m, dist):
-    """Radiance's focal-distance rule: solid angle computed from d + flen instead of d."""
+def spot_factor(mats, m, dist, flen=None):
+    """Radiance's focal-distance rule: solid angle computed from d + flen instead of d.
+
+    flen : the focal distance in world units (an instanced copy's); default the material's."""
     if not SPOT_FOCAL or mats.kind[m] != kinds.SPOT:
         return 1.0
-    f = mats.spot_flen[m]
+    f = mats.spot_flen[m] if flen is None else flen
     return (dist / (dist + f)) ** 2
 
 
@@ -109,7 +112,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
             pl = psel * pdf
             if mats.kind[src.mat] == kinds.SPOT:
                 w = np.ones(len(lanes))
-                Le = Le * spot_factor(mats, src.mat, dist)[:, None]
+                Le = Le * spot_factor(mats, src.mat, dist, src.flen)[:, None]
             else:
                 w = mis(pl, pb)
             c = fc * Le * (w / pl)[:, None]
@@ -139,7 +142,8 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
             reqs.append((lanes[keep], wi[keep], np.full(keep.sum(), np.inf), c[keep],
                          np.zeros(keep.sum(), bool), np.full(keep.sum(), -1)))
 
-    # ---- the sun seen in planar mirrors (virtual sources; counted here only)
+    # ---- the sun seen in planar mirrors and through prisms (virtual sources; counted here
+    # only: a scattered ray reaching the sun by that surface after a diffuse event adds nothing)
     for j, v in enumerate(lights.virtual):
         lanes = np.flatnonzero(v.usable(P))
         if len(lanes) == 0:
@@ -158,10 +162,11 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
         if not np.any(ok):
             continue
         lanes, wi, fc, T1, Pm, Nm = lanes[ok], wi[ok], fc[ok], T1[ok], Pm[ok], Nm[ok]
-        wr = wi - 2 * dot(wi, Nm)[:, None] * Nm
+        tm = np.einsum("ij,ij->i", Pm - P[lanes], wi)
+        wr, coef = v.bounce(mats, dist_set.dirs[v.sun], wi, Pm, Nm, tm)
         src = dist_set.which(wr)
         Le = dist_set.emission(wr, Pm, np.where(src == v.sun, v.sun, -1))
-        c = fc * Le * T1 * mats.color[v.mat] * dist_set.omega[v.sun]
+        c = fc * Le * T1 * coef * dist_set.omega[v.sun]
         good = np.any(c > 0, axis=1)
         if np.any(good):
             o2 = offset_origins(Pm[good], Nm[good], ctx.geom.eps_at(Pm[good]), wr[good])
