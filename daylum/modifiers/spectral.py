@@ -1,4 +1,5 @@
-"""spectrum, specfile, specfunc, specdata (and specpict's error): spectral patterns as RGB.
+"""spectrum, specfile, specfunc, specdata (specpict: :mod:`daylum.modifiers.specpict`): spectral
+patterns as RGB.
 
 A spectrum s(lambda) (nm) is reduced to an RGB multiplier colorimetrically: XYZ by the CIE 1931
 2-degree matching functions (colour-science), normalised so that a flat spectrum of 1 gives
@@ -162,4 +163,8 @@ def compile_spectral(mod):
         return FuncSpectrum(mod)
     if t == "specdata":
         return DataSpectrum(mod)
-    raise fail(mod, "hyperspectral pictures (specpict) are not supported yet")
+    if t == "specpict":
+        from daylum.modifiers.specpict import SpecPictPattern
+
+        return SpecPictPattern(mod)
+    raise fail(mod, "is not a spectral pattern")
