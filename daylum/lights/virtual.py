@@ -1,4 +1,5 @@
-"""Virtual sources: the sun seen in planar mirrors (Radiance's mirror virtual light sources).
+"""Virtual sources: the sun seen in planar mirrors and through prisms (Radiance's virtual
+light sources).
 
 A planar mirror polygon and a distant light source (the sun) make a virtual distant source
 whose direction is the sun's reflected in the mirror plane. Points on the sun's side of the
@@ -6,6 +7,20 @@ mirror sample it like the sun itself; the shadow ray must reach that mirror and,
 mirror, the sun. This is how a light shelf (mirror, often with an alternate material that all
 other rays see) carries sunlight into a room with low noise. One reflection is followed;
 only the front (normal side) of a mirror reflects, with the sun in front of it.
+
+A planar prism1/prism2/direct1 surface (polygon or ring) makes one virtual source per
+redirection and sun, from the redirection at the surface's centre of the sun's light (the
+function evaluated with Dx.. = the light's travel direction, DxA.. = 0, T = 1, as Radiance
+does): the sun's light leaves along e, so points on the side e points to see the virtual sun
+in the direction -e. A shadow ray towards it must reach that surface; there the redirection
+is evaluated again with DxA.. = the direction to the sun, and the redirected ray must reach
+the sun (its coefficient multiplies the light). Virtual sources are skipped when the centre's
+coefficient is <= 1e-6 or either direction is parallel to the plane.
+
+Radiance (6.0a) places the virtual source of a prism that sends light back to the sun's side
+of its plane (a reflecting redirection) mirrored along the plane, so that rtrace lights the
+wrong side of such a reflector (a mirror-like prism1 lights where a real mirror does not);
+daylum uses the direction the redirected light actually travels (docs/modifiers.md).
 """
 
 from __future__ import annotations
@@ -16,35 +31,100 @@ from daylum.materials import kinds
 
 
 class VirtualSun:
-    """One (mirror polygon, distant light) pair.
+    """One (planar redirecting surface, redirection, distant light) triple.
 
-    surf : mirror surface index; mat : mirror material id; sun : index into the DistantSet;
-    normal (3,), point (3,) : the mirror plane; dir (3,) : direction towards the virtual sun.
+    surf : surface index; mat : material id; sun : index into the DistantSet; normal (3,),
+    point (3,) : the plane; dir (3,) : unit direction towards the virtual sun; side : +1 / -1,
+    the side of the plane (along normal) where points see it; k : redirection index (prisms);
+    key : ``surf + k * nsurf``, the tag the tracer's path state carries (``vm``) after one
+    redirection by this surface, so that the sun reached that way is not counted twice.
     """
 
-    def __init__(self, gs, mat, sun, sun_dir):
+    def __init__(self, gs, mat, sun, vdir, side=1.0, k=0, nsurf=0, prism=None, frame=None):
         self.surf = gs.index
         self.mat = mat
         self.sun = sun
         self.normal = np.asarray(gs.normal, float)
-        self.point = np.asarray(gs.triangles[0][0], float)
-        d = np.asarray(sun_dir, float)
-        self.dir = d - 2 * (d @ self.normal) * self.normal
+        self.point = _centre(gs)
+        self.dir = np.asarray(vdir, float) / np.linalg.norm(vdir)
+        self.side = float(side)
+        self.k = k
+        self.key = gs.index + k * nsurf
+        self.prism = prism
+        self.frame = frame
 
     def usable(self, x: np.ndarray) -> np.ndarray:
-        """(n,) bool: points x in front of the mirror (its back is black, as in Radiance)."""
-        return (x - self.point) @ self.normal > 0
+        """(n,) bool: points x on the lit side of the plane (a mirror's back is black)."""
+        return self.side * ((x - self.point) @ self.normal) > 0
+
+    def bounce(self, mats, sun_dir, wi, P, N, t):
+        """Redirect shadow rays wi (k, 3) reaching the surface at P, N (front normals), t
+        (k,) distances: (directions onward (k, 3), coefficients (k, 3))."""
+        if self.prism is None:
+            return wi - 2 * np.einsum("ij,ij->i", wi, N)[:, None] * N, np.broadcast_to(
+                mats.color[self.mat], (len(wi), 3))
+        target = np.broadcast_to(sun_dir, (len(wi), 3))
+        coef, d, _ = self.prism.redirect(self.k, P, wi, N, t, target=target, frame=self.frame)
+        return d, np.repeat(coef[:, None], 3, axis=1)
+
+
+def _centre(gs) -> np.ndarray:
+    """A point of the surface's plane: area-weighted centroid (polygon) or centre (ring)."""
+    if gs.kind == "ring":
+        return np.asarray(gs.centre, float)
+    tri = np.asarray(gs.triangles, float)
+    a = np.asarray(gs.tri_areas, float)
+    c = tri.mean(axis=1)
+    return (c * a[:, None]).sum(axis=0) / a.sum() if a.sum() > 0 else c[0]
+
+
+def _frame(mats, surf):
+    si = getattr(mats, "surf_inst", None)
+    if si is None or si[surf] < 0:
+        return None
+    return mats.inst_frames[si[surf]]
+
+
+def prism_virtuals(gs, m, prism, s, sdir, nsurf, frame) -> list[VirtualSun]:
+    """Virtual suns of one planar prism surface gs (material m) for distant light s."""
+    n = np.asarray(gs.normal, float)
+    cen = _centre(gs)
+    d = -np.asarray(sdir, float)
+    olddot = float(d @ n)
+    if abs(olddot) <= 1e-6:
+        return []
+    out = []
+    for k in range(prism.nredirect):
+        coef, e, ok = prism.redirect(k, cen[None], d[None], n[None], np.ones(1),
+                                     frame=frame)
+        if not ok[0]:
+            continue
+        newdot = float(e[0] @ n)
+        if abs(newdot) <= 1e-6:
+            continue
+        out.append(VirtualSun(gs, m, s, -e[0], side=np.sign(newdot), k=k, nsurf=nsurf,
+                              prism=prism, frame=frame))
+    return out
 
 
 def find_virtual_suns(geom, mats, distant) -> list[VirtualSun]:
-    """Virtual suns for every planar mirror and distant light source of a scene."""
+    """Virtual suns for every planar mirror or prism and distant light source of a scene."""
     if distant is None or len(distant.light_idx) == 0:
         return []
     out = []
+    nsurf = len(geom.surfaces)
+    prisms = getattr(mats, "prisms", {})
     for gs, m in zip(geom.surfaces, mats.surf_mat):
-        if mats.kind[m] != kinds.MIRROR or gs.kind != "polygon":
-            continue
-        for s in distant.light_idx:
-            if distant.dirs[s] @ np.asarray(gs.normal, float) > 0:  # sun in front
-                out.append(VirtualSun(gs, int(m), int(s), distant.dirs[s]))
+        k = mats.kind[m]
+        if k == kinds.MIRROR and gs.kind == "polygon":
+            n = np.asarray(gs.normal, float)
+            for s in distant.light_idx:
+                d = distant.dirs[s]
+                if d @ n > 0:  # sun in front
+                    out.append(VirtualSun(gs, int(m), int(s), d - 2 * (d @ n) * n))
+        elif k == kinds.PRISM and gs.kind in ("polygon", "ring"):
+            frame = _frame(mats, gs.index)
+            for s in distant.light_idx:
+                out += prism_virtuals(gs, int(m), prisms[int(m)], int(s), distant.dirs[s],
+                                      nsurf, frame)
     return out

@@ -12,12 +12,13 @@ GLOW = 8
 ILLUM = 9
 MIXTURE = 10    # a mixture of materials: resolved per lane before shading (modifiers.resolve)
 FUNC = 11       # plasfunc, metfunc, transfunc, *data, BRTDfunc (modifiers.funcmat)
+PRISM = 12      # prism1, prism2, direct1: light redirection (materials.prism)
 
 EMITTERS = (LIGHT, SPOT, GLOW, ILLUM)
 
 #: material types whose reflectance is given by function or data files: a later issue
 FUNCTION_TYPES = (
     "plasfunc", "metfunc", "transfunc", "BRTDfunc", "plasdata", "metdata", "transdata",
-    "BSDF", "aBSDF", "ashik2", "mist", "prism1", "prism2", "direct1", "direct2", "mixfunc",
+    "BSDF", "aBSDF", "ashik2", "mist", "direct2", "mixfunc",
     "mixdata", "mixpict", "mixtext", "clip",
 )

@@ -17,6 +17,7 @@ from daylum.materials.patterns import PatternChain, compile_chain
 FUNCMAT_TYPES = ("plasfunc", "metfunc", "transfunc", "plasdata", "metdata", "transdata",
                  "BRTDfunc", "ashik2", "BSDF", "aBSDF", "WGMDfunc")
 
+PRISM_TYPES = ("prism1", "prism2", "direct1")
 _WARD_TYPES = ("plastic", "metal", "trans", "plastic2", "metal2", "trans2")
 _EMIT_TYPES = {"light": kinds.LIGHT, "spotlight": kinds.SPOT, "glow": kinds.GLOW,
                "illum": kinds.ILLUM}
@@ -53,6 +54,7 @@ class MaterialTable:
     anti_first: dict = field(default_factory=dict)  # antimatter id -> material id of mod1
     mixtures: dict = field(default_factory=dict)    # mixture id -> (coef, fore id, back id)
     funcmats: dict = field(default_factory=dict)    # function material id -> FuncMaterial
+    prisms: dict = field(default_factory=dict)      # prism material id -> PrismMaterial
     orients: dict = field(default_factory=dict)     # anisotropic id -> Orientation (per hit)
     surf_inst: np.ndarray | None = None   # per surface: index into inst_frames, -1 top level
     inst_frames: list = field(default_factory=list)  # (M, M^-1, scale) of instances
@@ -115,6 +117,10 @@ class _Builder:
             from daylum.modifiers.resolve import mixture_row
 
             row.update(mixture_row(self, mod))
+        elif t in PRISM_TYPES:
+            from daylum.materials.prism import compile_params as prism_params
+
+            row.update(prism_params(mod))
         elif t in FUNCMAT_TYPES:
             from daylum.modifiers.funcmat import compile_material
 
@@ -157,6 +163,8 @@ class _Builder:
                 tab.mixtures[i] = r["mixture"]
             if "funcmat" in r:
                 tab.funcmats[i] = r["funcmat"]
+            if "prism" in r:
+                tab.prisms[i] = r["prism"]
             if r.get("orient") is not None:
                 tab.orients[i] = r["orient"]
             if r["kind"] == kinds.ANTIMATTER:

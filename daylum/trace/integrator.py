@@ -234,7 +234,7 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
         ks = k[order]
         for fam, fn in ((kinds.WARD, _shade_ward), (kinds.MIRROR, _shade_mirror),
                         (kinds.GLASS, _shade_glass), (kinds.DIELECTRIC, _shade_dielectric),
-                        (kinds.FUNC, _shade_func)):
+                        (kinds.FUNC, _shade_func), (kinds.PRISM, _shade_prism)):
             a, b = np.searchsorted(ks, [fam, fam + 1])
             if b > a:
                 i = order[a:b]
@@ -324,6 +324,13 @@ def _shade_dielectric(ctx, S, H, m, i, newS, keep, out, bounces):
     newS["vm"][i] = -2
     newS["prev"][i] = H.P[i]
     keep[i] = np.any(newS["beta"][i] > 0, axis=1)
+
+
+def _shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
+    """prism1/prism2/direct1: the ray goes on redirected (``daylum.trace.redirect``)."""
+    from daylum.trace.redirect import shade_prism
+
+    shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, DIMS)
 
 
 def _shade_func(ctx, S, H, m, i, newS, keep, out, bounces):
