@@ -41,6 +41,7 @@ class LocalSource:
         self._world_params(gs, mats)
         self.quad = None
         self._tset = None
+        self.curved = False
         if self.kind in ("polygon", "mesh"):
             self.tris = np.asarray(shape.triangles, float)
             a = np.asarray(shape.tri_areas, float)
@@ -91,7 +92,7 @@ class LocalSource:
             return self.quad.sample(x, u1, u2)
         if self.kind == "sphere":
             return self._sample_sphere(x, u1, u2)
-        if self.kind == "mesh" and self.curved:
+        if self.curved:
             wi, d, pdf, y, ny = self._sample_area(x, u1, u2, u3)
             return wi, d, np.where(self._hidden(x, wi, d, y), 0.0, pdf), y, ny
         if self.kind in ("polygon", "mesh"):
@@ -225,7 +226,7 @@ class LocalSource:
             omega = 2 * np.pi * (1 - np.sqrt(1 - sin2))
             return np.where(dc > self.r, 1.0 / np.maximum(omega, 1e-300), 0.0)
         cosl = np.abs(dot(wi, ny))
-        if self.kind in ("polygon", "mesh"):
+        if self.kind in ("polygon", "mesh") and not self.curved:
             om = self._omegas(x)
             if om is not None:
                 tot = om.sum(axis=1)

@@ -1,0 +1,187 @@
+"""Emitting cones, cups, cylinders, tubes, bubbles and curved meshes sampled directly.
+
+Real Radiance refuses light/illum/spotlight/glow (maxrad != 0) on cones, cups, tubes and
+bubbles ("illegal material"), so the answers here are closed forms or numerical quadrature of
+E = integral of L cos(x) cos(y) / d^2 dA over the visible front of the surface (the emitting
+side is the one rtrace shows for glow with maxrad 0: outward for cone and cylinder, inward for
+cup, tube and bubble). Cylinders, which Radiance does take as sources, are also checked
+against rtrace -ab 0. Every daylum figure comes with --direct-only, which still counts the
+sensor's scattered ray that reaches the source (with its MIS weight), so counting a source
+twice would show as an excess over the closed form.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tests.trace.tracehelp import daylum_lux, rtrace_lux, write_scene
+
+L = 1000.0  # radiance of every source (W/sr/m^2 per channel); lux = 179 * L * ...
+LUX = 179.0 * L
+
+
+def _light(shape: str, mat: str = "light", extra: str = "") -> str:
+    args = "3 1000 1000 1000" if mat != "glow" else f"4 1000 1000 1000 {extra or 0}"
+    return f"void {mat} lm\n0\n0\n{args}\n\nlm {shape}\n"
+
+
+def frustum_lux(pts, p0, p1, r0, r1, sign, visible=None, nv=500, nphi=2400):
+    """Quadrature of the irradiance (lux) from the lateral surface of a frustum at sensors
+    pts (n, 6): midpoint rule over height fraction v and azimuth; dA = r(v) S dv dphi with S
+    the slant length; front normal sign * (radial - k a) normalised. visible(x, y) -> bool
+    (m,) adds an occlusion test (inward kinds seen through an opening)."""
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    ax = p1 - p0
+    h = np.linalg.norm(ax)
+    a = ax / h
+    t = np.cross(a, [1.0, 0, 0] if abs(a[0]) < 0.9 else [0, 1.0, 0])
+    t /= np.linalg.norm(t)
+    s = np.cross(a, t)
+    k = (r1 - r0) / h
+    slant = np.hypot(h, r1 - r0)
+    v = (np.arange(nv) + 0.5) / nv
+    phi = (np.arange(nphi) + 0.5) / nphi * 2 * np.pi
+    V, PHI = np.meshgrid(v, phi, indexing="ij")
+    V, PHI = V.ravel(), PHI.ravel()
+    radial = np.cos(PHI)[:, None] * t + np.sin(PHI)[:, None] * s
+    r = r0 + (r1 - r0) * V
+    y = p0 + (V * h)[:, None] * a + r[:, None] * radial
+    n = radial - k * a
+    n = sign * n / np.linalg.norm(n, axis=1, keepdims=True)
+    dA = r * slant / nv * (2 * np.pi / nphi)
+    out = []
+    for row in np.asarray(pts, float):
+        x, nx = row[:3], row[3:] / np.linalg.norm(row[3:])
+        w = y - x
+        d2 = (w * w).sum(axis=1)
+        d = np.sqrt(d2)
+        cx = w @ nx / d
+        cy = -(w * n).sum(axis=1) / d
+        ok = (cx > 0) & (cy > 0)
+        if visible is not None:
+            ok &= visible(x, y)
+        out.append(LUX * np.sum(np.where(ok, cx * cy / d2 * dA, 0.0)))
+    return np.array(out)
+
+
+def through_disc(z0: float, radius: float):
+    """visible(x, y): the segment x -> y crosses the plane z = z0 inside the disc of radius
+    ``radius`` around the z axis (light seen through a tube's or cup's bottom opening)."""
+    def visible(x, y):
+        f = (z0 - x[2]) / (y[:, 2] - x[2])
+        c = x[None, :2] + f[:, None] * (y[:, :2] - x[None, :2])
+        return (f > 0) & (f < 1) & ((c * c).sum(axis=1) < radius * radius)
+    return visible
+
+
+def _check(lux, err, exp, rel=0.01):
+    exp = np.asarray(exp, float)
+    assert np.all(np.abs(lux - exp) <= np.maximum(4 * err, rel * exp) + 1e-9), (lux, err, exp)
+
+
+def test_cone_outward_on_and_off_axis(tmp_path):
+    """Cone r0 0.1 at z 1 widening to r1 0.6 at z 2, emitting outward. On the axis below its
+    apex, facing it: the surface fills the ring of directions between the two rims, so
+    E = pi L (sin^2 b - sin^2 a), sin^2 = r^2 / (r^2 + h^2) of each rim. Off the axis: quadrature
+    (the frustum is convex, so every front point is seen)."""
+    p = write_scene(tmp_path, _light("cone c\n0\n0\n8 0 0 1  0 0 2  0.1 0.6\n"))
+    pts = [[0, 0, 0, 0, 0, 1], [0.8, 0.3, 0.2, 0, 0, 1], [1.5, 0, 1.5, -1, 0, 0]]
+    lux, err = daylum_lux(p, pts, samples=512, direct_only=True)
+    exp = frustum_lux(pts, [0, 0, 1], [0, 0, 2], 0.1, 0.6, 1.0)
+    closed = np.pi * LUX * (0.36 / (0.36 + 4) - 0.01 / (0.01 + 1))
+    assert abs(exp[0] - closed) < 1e-3 * closed  # the quadrature itself
+    _check(lux, err, exp)
+    assert np.all(err < 0.01 * lux)
+
+
+def test_cup_inside_and_through_its_opening(tmp_path):
+    """Cup (inward cone) r0 0.6 at z 0 to r1 0.4 at z 1. On the axis inside at z0 facing up,
+    every direction above the horizon meets the wall unless it leaves by the top rim:
+    E = pi L h^2 / (h^2 + r1^2), h = 1 - z0; facing down: pi L z0^2 / (z0^2 + r0^2). Below the
+    cup, off its axis: quadrature over the wall seen through the bottom opening."""
+    p = write_scene(tmp_path, _light("cup c\n0\n0\n8 0 0 0  0 0 1  0.6 0.4\n"))
+    pts = [[0, 0, 0.3, 0, 0, 1], [0, 0, 0.3, 0, 0, -1], [0.3, 0.2, -0.8, 0, 0, 1]]
+    lux, err = daylum_lux(p, pts, samples=512, direct_only=True)
+    exp = [np.pi * LUX * 0.49 / (0.49 + 0.16), np.pi * LUX * 0.09 / (0.09 + 0.36),
+           frustum_lux(pts[2:], [0, 0, 0], [0, 0, 1], 0.6, 0.4, -1.0, through_disc(0, 0.6))[0]]
+    _check(lux, err, exp)
+
+
+def test_tube_inside_below_and_beside(tmp_path):
+    """Tube radius 0.4 from z -1 to 1. On the axis at z0 facing +z: E = pi L h^2 / (h^2 + R^2),
+    h = 1 - z0. On the axis below, facing up: the wall fills the directions between the two
+    openings, E = pi L (R^2/(R^2 + d0^2) - R^2/(R^2 + d1^2)). Below, off the axis: quadrature
+    through the bottom opening (the near wall hides part of the far wall)."""
+    p = write_scene(tmp_path, _light("tube t\n0\n0\n7 0 0 -1  0 0 1  0.4\n"))
+    pts = [[0, 0, 0.2, 0, 0, 1], [0, 0, -1.5, 0, 0, 1], [0.5, 0.1, -1.6, 0, 0, 1]]
+    lux, err = daylum_lux(p, pts, samples=512, direct_only=True)
+    R2 = 0.16
+    exp = [np.pi * LUX * 0.64 / (0.64 + R2), np.pi * LUX * (R2 / (R2 + 0.25) - R2 / (R2 + 6.25)),
+           frustum_lux(pts[2:], [0, 0, -1], [0, 0, 1], 0.4, 0.4, -1.0, through_disc(-1, 0.4))[0]]
+    _check(lux, err, exp)
+
+
+def test_long_tube_seen_from_beside_hides_its_inside(tmp_path):
+    """A tube emits inward: from beside it (its outer side, black) only the wall seen through
+    its two far openings lights the sensor. Each opening (radius 0.5, 10 m away) is bounded
+    by its disc: E <= 2 L pi R^2 cos_disc cos_sensor / d^2 ~ 2.3e-3 L; without the tube
+    hiding its own far wall the answer would be about pi L R / D ~ 1 L."""
+    p = write_scene(tmp_path, _light("tube t\n0\n0\n7 0 0 -10  0 0 10  0.5\n"))
+    lux, err = daylum_lux(p, [[1.5, 0, 0, -1, 0, 0]], samples=256, direct_only=True)
+    d2 = 100 + 1.5**2
+    bound = 2 * LUX * np.pi * 0.25 * (10 / np.sqrt(d2)) * (1.5 / np.sqrt(d2)) / d2
+    assert 0 <= lux[0] <= 1.5 * bound
+
+
+@pytest.mark.radiance
+def test_cylinder_against_rtrace_and_quadrature(tmp_path, radiance):
+    """Cylinder light (outward; Radiance takes it as a source): daylum against quadrature
+    (1 %) and against rtrace -ab 0, whose cylinder source is an approximation (it came out
+    0.3-3 % below the quadrature here, and -ds 0.005 -dj 1 does not close the gap): 5 %."""
+    p = write_scene(tmp_path, _light("cylinder c\n0\n0\n7 -1 0 2  1 0 2  0.1\n"))
+    pts = [[0, 0, 0, 0, 0, 1], [1.2, 0.5, 0.5, 0, 0, 1], [0, 1, 2, 0, -1, 0]]
+    lux, err = daylum_lux(p, pts, samples=512, direct_only=True)
+    exp = frustum_lux(pts, [-1, 0, 2], [1, 0, 2], 0.1, 0.1, 1.0)
+    _check(lux, err, exp)
+    ref = rtrace_lux(radiance, p, pts, "-ab", "0")
+    assert np.allclose(lux, ref, rtol=0.05)
+
+
+def test_bubble_inside_and_outside(tmp_path):
+    """Bubble (inward sphere) radius 1: inside, every direction meets it, E = pi L for any
+    position and orientation; outside, its black outer side hides it, E = 0."""
+    p = write_scene(tmp_path, _light("bubble b\n0\n0\n4 0 0 0.3  1\n"))
+    pts = [[0, 0, 0, 0, 0, 1], [0.5, 0.2, 0.4, 1, 0, 0], [0, 0, 2, 0, 0, -1]]
+    lux, err = daylum_lux(p, pts, samples=128, direct_only=True)
+    _check(lux, err, [np.pi * LUX, np.pi * LUX, 0.0], rel=0.005)
+
+
+CLOSED_BOX_OBJ = """\
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+f 1 2 3 4
+f 5 8 7 6
+f 1 5 6 2
+f 2 6 7 3
+f 3 7 8 4
+f 4 8 5 1
+"""
+
+
+def test_curved_mesh_light_hides_its_own_far_side(tmp_path):
+    """A closed unit box from an .obj file, faces wound so their fronts face inward, as one
+    mesh light: inside, E = pi L; outside, its black backs hide the inward-facing far faces,
+    E = 0 (the mesh is one surface, so only its own self-shadow test can find this)."""
+    (tmp_path / "box.obj").write_text(CLOSED_BOX_OBJ)
+    p = write_scene(tmp_path, _light("mesh box\n1 box.obj\n0\n0\n"))
+    pts = [[0.5, 0.5, 0.5, 0, 0, 1], [0.3, 0.6, 0.2, 0, 1, 0], [0.5, 0.5, 2.0, 0, 0, -1],
+           [2.0, 0.5, 0.5, -1, 0, 0]]
+    lux, err = daylum_lux(p, pts, samples=256, direct_only=True)
+    _check(lux, err, [np.pi * LUX, np.pi * LUX, 0.0, 0.0])
