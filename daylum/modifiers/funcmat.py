@@ -239,7 +239,7 @@ def compile_material(mod) -> dict:
     """Material-table row fields of a function/data material or ashik2 (kind FUNC)."""
     from daylum.materials import kinds
 
-    if mod.prim.type == "BSDF":
+    if mod.prim.type in ("BSDF", "aBSDF"):
         from daylum.modifiers.bsdf import data_form, refuse
 
         if data_form(file_arg(mod, 0)).startswith("Klems"):
@@ -248,7 +248,12 @@ def compile_material(mod) -> dict:
             fm = KlemsMaterial(mod)
             return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
         refuse(mod)
-    if mod.prim.type in ("aBSDF", "WGMDfunc"):
+    if mod.prim.type == "WGMDfunc":
+        from daylum.modifiers.wgmd import WGMDMaterial
+
+        fm = WGMDMaterial(mod)
+        return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
+    if mod.prim.type == "aBSDF":
         from daylum.modifiers.bsdf import refuse
 
         refuse(mod)
@@ -267,7 +272,8 @@ def lobes(mats, mm, i, H, D, n, col):
     from daylum.modifiers.klems import KlemsLobes
 
     fms = mats.funcmats
-    kind = np.array([{"ashik2": 1, "BSDF": 2}.get(fms[x].type, 0) for x in mm], np.int64)
+    kind = np.array([{"ashik2": 1, "BSDF": 2, "WGMDfunc": 3}.get(fms[x].type, 0) for x in mm],
+                    np.int64)
     P, Ng, T = H.P[i], H.N[i], H.t[i]
 
     def make(code, a):
@@ -275,6 +281,11 @@ def lobes(mats, mm, i, H, D, n, col):
             return AshikLobes(fms, mm[a], P[a], D[a], n[a], col[a], T[a])
         if code == 2:
             return KlemsLobes(fms, mm[a], P[a], D[a], Ng[a], n[a], col[a], T[a])
+        if code == 3:
+            from daylum.modifiers.wgmd import WGMDLobes
+
+            return WGMDLobes(mats, fms, mm[a], P[a], D[a], Ng[a], n[a], col[a], T[a],
+                             H.surf[i][a])
         return FuncLobes(fms, mm[a], P[a], D[a], Ng[a], n[a], col[a])
 
     codes = np.unique(kind)
