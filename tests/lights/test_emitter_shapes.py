@@ -185,3 +185,112 @@ def test_curved_mesh_light_hides_its_own_far_side(tmp_path):
            [2.0, 0.5, 0.5, -1, 0, 0]]
     lux, err = daylum_lux(p, pts, samples=256, direct_only=True)
     _check(lux, err, [np.pi * LUX, np.pi * LUX, 0.0, 0.0])
+
+
+LAMP_A = """
+void light lp 0 0 3 50 50 50
+lp polygon panel 0 0 12  -0.2 -0.2 0  -0.2 0.2 0  0.2 0.2 0  0.2 -0.2 0
+void spotlight sp 0 0 7 400 400 400 50  0.3 0 -1.5
+sp polygon spotface 0 0 12  0.45 -0.05 0  0.45 0.05 0  0.55 0.05 0  0.55 -0.05 0
+void glow gl 0 0 4 200 200 200 1.5
+gl sphere bulb 0 0 4 -0.5 0 -0.2 0.05
+lp ring disc 0 0 8  0 0.5 0  0 0 -1  0 0.1
+lp cylinder rod 0 0 7  0 -0.5 -0.1  0.3 -0.5 -0.1  0.03
+"""
+LAMP_B = """
+void light lp 0 0 3 50 50 50
+lp cone c 0 0 8  0 0 -0.1  0 0 -0.3  0.02 0.12
+lp cup u 0 0 8  0.5 0 0  0.5 0 -0.2  0.05 0.1
+lp tube t 0 0 7  -0.5 0 0  -0.5 0 -0.3  0.08
+"""
+PLACES = [["-rz", "30", "-s", "1.5", "-t", "1", "0", "2.5"], ["-ry", "20", "-t", "-1", "1", "2"]]
+
+
+def _instanced_and_flat(tmp_path, radiance, lamp: str):
+    """room_inst.rad (two instances of lamp.rad) and room_flat.rad (the same lamp written out
+    by real xform with each instance's transform)."""
+    (tmp_path / "lamp.rad").write_text(lamp)
+    inst = "".join(f"void instance lamp{i}\n{1 + len(a)} lamp.rad {' '.join(a)}\n0\n0\n"
+                   for i, a in enumerate(PLACES))
+    flat = "".join(radiance("xform", *a, "lamp.rad", cwd=tmp_path) for a in PLACES)
+    return write_scene(tmp_path, inst, "room_inst.rad"), write_scene(tmp_path, flat,
+                                                                       "room_flat.rad")
+
+
+SENSORS = [[x, y, 0, 0, 0, 1] for x in (-2.0, -0.5, 1.0, 2.5) for y in (-1.0, 0.5, 2.0)] + \
+    [[0, 0, 1.2, 1, 0, 0], [0.3, 0.2, 1.0, -0.6, 0.8, 0]]
+
+
+@pytest.mark.radiance
+def test_lights_in_instances_equal_the_lamp_written_out_flat(tmp_path, radiance):
+    """Polygon, spotlight (tilted axis, focal distance), glow (maxrad 1.5), ring and cylinder
+    lights in two instances (rotated, one scaled by 1.5) light the floor exactly as the same
+    lamp written out by xform (which turns the spotlight's axis and scales its focal distance
+    and the glow's maxrad): daylum instance = daylum flat, and flat = rtrace -ab 0 within 3 %
+    (rtrace itself ignores light sources inside instances: that octree gives 0)."""
+    pi, pf = _instanced_and_flat(tmp_path, radiance, LAMP_A)
+    li, ei = daylum_lux(pi, SENSORS, samples=256, direct_only=True)
+    lf, ef = daylum_lux(pf, SENSORS, samples=256, direct_only=True)
+    assert np.all(np.abs(li - lf) <= 4 * np.hypot(ei, ef) + 1e-3 * lf), (li, lf)
+    ref = rtrace_lux(radiance, pf, SENSORS, "-ab", "0")
+    assert np.all(np.abs(lf - ref) <= 0.03 * ref + 4 * ef + 1e-6), (lf, ref)
+    assert np.all(li > 0)
+
+
+@pytest.mark.radiance
+def test_cone_cup_tube_in_instances_equal_the_flat_lamp(tmp_path, radiance):
+    """Cone, cup and tube lights in two instances equal the lamp written out flat by xform."""
+    pi, pf = _instanced_and_flat(tmp_path, radiance, LAMP_B)
+    li, ei = daylum_lux(pi, SENSORS, samples=256, direct_only=True)
+    lf, ef = daylum_lux(pf, SENSORS, samples=256, direct_only=True)
+    assert np.all(np.abs(li - lf) <= 4 * np.hypot(ei, ef) + 1e-3 * lf), (li, lf)
+    assert np.all(ei < 0.02 * li)
+
+
+GREY_ROOM = """
+void plastic grey 0 0 5 0.3 0.3 0.3 0 0
+grey polygon floor 0 0 12  0 0 0  0 4 0  4 4 0  4 0 0
+grey polygon ceiling 0 0 12  0 0 3  4 0 3  4 4 3  0 4 3
+grey polygon w1 0 0 12  0 0 0  4 0 0  4 0 3  0 0 3
+grey polygon w2 0 0 12  4 0 0  4 4 0  4 4 3  4 0 3
+grey polygon w3 0 0 12  4 4 0  0 4 0  0 4 3  4 4 3
+grey polygon w4 0 0 12  0 4 0  0 0 0  0 0 3  0 4 3
+{mat}
+lm cone shade 0 0 8  2 2 2.4  2 2 2.9  0.05 0.5
+lm tube pipe 0 0 7  1 1 2.0  1 1 2.6  0.2
+"""
+ROOM_SENSORS = [[1, 3, 0.8, 0, 0, 1], [3, 1, 0.8, 0, 0, 1], [2, 2, 0.8, 0, 0, 1],
+                [3.5, 3, 1.5, -1, 0, 0]]
+
+
+def test_sampled_emitters_are_counted_once_in_a_grey_room(tmp_path):
+    """Grey room (reflectance 0.3) lit by a cone (its outer side facing down) and a tube:
+    the light sources sampled directly (next-event estimation + MIS share of scattered rays)
+    against the same surfaces as glow with maxrad 0, which daylum never samples and counts
+    only where a scattered ray reaches them (the independent estimator). Equal within the
+    combined error; counting a sampled source twice would add its direct light (the
+    --direct-only figure, at least a fifth of the total here) a second time."""
+    light = "void light lm 0 0 3 100 100 100"
+    glow = "void glow lm 0 0 4 100 100 100 0"
+    pl = write_scene(tmp_path, GREY_ROOM.format(mat=light), "light.rad")
+    pg = write_scene(tmp_path, GREY_ROOM.format(mat=glow), "glow.rad")
+    ll, el = daylum_lux(pl, ROOM_SENSORS, samples=512, bounces=4, target_error=0)
+    lg, eg = daylum_lux(pg, ROOM_SENSORS, samples=8192, bounces=4, target_error=0)
+    dl, _ = daylum_lux(pl, ROOM_SENSORS, samples=512, direct_only=True, target_error=0)
+    assert np.all(dl > 0.2 * ll)  # so that a double count stands out of the noise
+    assert np.all(4 * np.hypot(el, eg) < 0.5 * dl)
+    assert np.all(np.abs(ll - lg) <= 4 * np.hypot(el, eg)), (ll, el, lg, eg)
+
+
+def test_direct_sampling_cuts_the_reported_error(tmp_path):
+    """A small cone light 3 m above the sensors, 256 paths each: the error daylum reports with
+    the cone sampled directly is under a fifth of the error of the same cone found only by
+    scattered rays (glow maxrad 0, which is how a light cone was counted before)."""
+    cone = "cone c 0 0 8  0.3 0.2 2.7  0.3 0.2 3.0  0.1 0.3\n"
+    pl = write_scene(tmp_path, _light(cone), "light.rad")
+    pg = write_scene(tmp_path, _light(cone, "glow", "0"), "glow.rad")
+    pts = [[0, 0, 0, 0, 0, 1], [0.5, 0, 0, 0, 0, 1], [1, 1, 0, 0, 0, 1]]
+    ll, el = daylum_lux(pl, pts, samples=256, direct_only=True, target_error=0)
+    lg, eg = daylum_lux(pg, pts, samples=256, direct_only=True, target_error=0)
+    assert np.all(el < 0.2 * eg) and np.all(el < 0.01 * ll), (el / ll, eg / lg)
+    assert np.all(np.abs(ll - lg) <= 4 * np.hypot(el, eg))
