@@ -218,7 +218,8 @@ def _instanced_and_flat(tmp_path, radiance, lamp: str):
 
 
 SENSORS = [[x, y, 0, 0, 0, 1] for x in (-2.0, -0.5, 1.0, 2.5) for y in (-1.0, 0.5, 2.0)] + \
-    [[0, 0, 1.2, 1, 0, 0], [0.3, 0.2, 1.0, -0.6, 0.8, 0]]
+    [[0, 0, 1.2, 1, 0, 0], [0.3, 0.2, 1.0, -0.6, 0.8, 0], [0.35, -0.375, 0.2, 0, 0, 1]]
+# the last sensor is 2 m from the glow of the scaled copy: inside maxrad 1.5 x 1.5 only
 
 
 @pytest.mark.radiance
