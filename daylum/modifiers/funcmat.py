@@ -284,8 +284,7 @@ def lobes(mats, mm, i, H, D, n, col):
         if code == 3:
             from daylum.modifiers.wgmd import WGMDLobes
 
-            return WGMDLobes(mats, fms, mm[a], P[a], D[a], Ng[a], n[a], col[a], T[a],
-                             H.surf[i][a])
+            return WGMDLobes(mats, fms, mm[a], P[a], D[a], Ng[a], T[a], H.surf[i][a])
         return FuncLobes(fms, mm[a], P[a], D[a], Ng[a], n[a], col[a])
 
     codes = np.unique(kind)

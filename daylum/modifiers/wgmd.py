@@ -77,33 +77,18 @@ class WGMDMaterial:
         self.color = np.ones(3)
         refs = tuple(getattr(mod, "refs", ()) or ()) + (None, None, None)
         own = mod.modifier
-        # per component: None = white/unperturbed, "own" = the material's modifier, or a chain
-        self.chains = []
-        for ref in refs[:3]:
-            if ref is None:
-                self.chains.append(None)
-            elif ref is own:
-                self.chains.append("own")
-            else:
-                self.chains.append(PatternChain(compile_list(ref)))
+        # the material's own modifier (diffuse reflection) and those of rs, ts and td: None
+        # (white, unperturbed), the own chain itself (shared values), or a chain of their own
+        self.own = PatternChain(compile_list(own)) if own is not None else None
+        self.chains = [None if ref is None else self.own if ref is own else
+                       PatternChain(compile_list(ref)) for ref in refs[:3]]
 
     def shadow_pass(self, P, D, N, t) -> np.ndarray:
         """Transmission (k, 3) of shadow rays D (k, 3) hitting at P with surface normals N:
         the smooth specular transmission (0 when ts is rough or zero), straight through as
         in Radiance (a texture of ts_mod does not bend shadow rays)."""
-        from daylum.materials.patterns import compile_chain
-        from daylum.modifiers.texture import perturbed_normal
-
         k = len(D)
-        n0 = np.where((dot(D, N) < 0)[:, None], N, -N)
-        col, n = np.ones((k, 3)), n0
-        if "own" in self.chains:
-            if getattr(self, "_own", None) is None:
-                self._own = compile_chain(self.mod)
-            col, pert = self._own.evaluate_full(P, D, n0, t)
-            if np.any(pert):
-                n = perturbed_normal(n0, pert, D)
-        lob = WGMDLobes(None, {0: self}, np.zeros(k, np.int64), P, D, N, n, col, t, None)
+        lob = WGMDLobes(None, {0: self}, np.zeros(k, np.int64), P, D, N, t, None)
         return np.where(lob.tpure[:, None], lob.ts, 0.0)
 
     def env(self, P, D, Ng, pn, T) -> dict:
@@ -118,24 +103,30 @@ class WGMDMaterial:
                                 (k,)).copy() for e in evals]
 
 
-def _component(mats, fm, which, surf, P, D, n0, T, col, n):
-    """(colour (k, 3), turned normal (k, 3), textured (k,) bool) of component ``which``."""
+def _component(mats, chain, surf, P, D, Ng, n0, T, memo):
+    """(colour (k, 3), turned normal (k, 3), textured (k,) bool) of one component.
+
+    As in Radiance (WGMDfunc does not turn the surface), the modifiers see the unturned
+    normal (Nx.., Rdot < 0 from behind); their perturbation is then turned with it."""
     from daylum.modifiers.resolve import _evaluate
     from daylum.modifiers.texture import perturbed_normal
 
-    ch = fm.chains[which]
     k = len(D)
-    if ch is None:
+    if chain is None:
         return np.ones((k, 3)), n0, np.zeros(k, bool)
-    if ch == "own":
-        return col, n, np.any(n != n0, axis=1)
+    if id(chain) in memo:
+        return memo[id(chain)]
     if surf is None:
-        c, pert = ch.evaluate_full(P, D, n0, T)
+        c, pert = chain.evaluate_full(P, D, Ng, T)
     else:
-        c, pert = _evaluate(mats, ch, surf, P, D, n0, T)
+        c, pert = _evaluate(mats, chain, surf, P, D, Ng, T)
     if pert is None or not np.any(pert):
-        return c, n0, np.zeros(k, bool)
-    return c, perturbed_normal(n0, pert, D), np.any(pert != 0, axis=1)
+        out = c, n0, np.zeros(k, bool)
+    else:
+        side = np.where(dot(D, Ng) < 0, 1.0, -1.0)[:, None]
+        out = c, perturbed_normal(n0, side * pert, D), np.any(pert != 0, axis=1)
+    memo[id(chain)] = out
+    return out
 
 
 def _aniso_frame(n, ulocal, au, av):
@@ -156,14 +147,14 @@ class WGMDLobes:
     Lobes: 0 diffuse reflection, 1 diffuse transmission, 2 specular reflection (mirror:
     delta), 3 specular transmission (smooth: straight through)."""
 
-    def __init__(self, mats, fms, mm, P, D, Ng, n, col, T, surf):
+    def __init__(self, mats, fms, mm, P, D, Ng, T, surf):
         from daylum.modifiers.base import vector_to_world
 
         k = len(D)
         self.wo = -D
         front = dot(D, Ng) < 0
         n0 = np.where(front[:, None], Ng, -Ng)
-        self.n = n                           # diffuse reflection normal (main modifier)
+        self.n = n0.copy()                   # diffuse reflection normal (main modifier)
         self.ntd = n0.copy()
         self.nrs = n0.copy()
         self.nts = n0.copy()
@@ -179,9 +170,8 @@ class WGMDLobes:
         T = np.broadcast_to(np.asarray(T, float), (k,))
         for mid in np.unique(mm):
             sel = np.flatnonzero(mm == mid)
-            self._fill(mats, fms[mid], sel, P[sel], D[sel], Ng[sel], n0[sel], n[sel],
-                       col[sel], T[sel], None if surf is None else surf[sel], front[sel],
-                       vector_to_world)
+            self._fill(mats, fms[mid], sel, P[sel], D[sel], Ng[sel], n0[sel], T[sel],
+                       None if surf is None else surf[sel], front[sel], vector_to_world)
         self.rpure = np.all(self.rs == 0, axis=1) | (self.rav <= FTINY)
         self.tpure = np.all(self.ts == 0, axis=1) | (self.tav <= FTINY)
         self.straight = np.all(self.tdir == D, axis=1)
@@ -191,15 +181,18 @@ class WGMDLobes:
         self.alive = tot > 1e-9
         self.prob = w / np.where(tot > 0, tot, 1.0)[:, None]
 
-    def _fill(self, mats, fm, sel, P, D, Ng, n0, n, col, T, surf, front, to_world):
+    def _fill(self, mats, fm, sel, P, D, Ng, n0, T, surf, front, to_world):
         k = len(sel)
+        memo: dict = {}
         # diffuse reflection: the main modifier's colour and normal
+        col, n, _ = _component(mats, fm.own, surf, P, D, Ng, n0, T, memo)
         self.cd[sel] = np.where(front[:, None], fm.fdif, fm.bdif) * col
+        self.n[sel] = n
         loc = fm.env(P, D, Ng, n, T)
         ul = np.column_stack(fm.values(fm.uexpr, loc, k))
         ul = to_world(ul, fm.xf)
         # specular transmission
-        ct, nt, tex = _component(mats, fm, 1, surf, P, D, n0, T, col, n)
+        ct, nt, tex = _component(mats, fm.chains[1], surf, P, D, Ng, n0, T, memo)
         ts, tu, tv = fm.values(fm.ts, fm.env(P, D, Ng, nt, T), k)
         tv = np.where(tu > FTINY, tv, 0.0)
         ts = np.where(ts > FTINY, ts, 0.0)
@@ -214,11 +207,11 @@ class WGMDLobes:
             self.tdir[sel] = np.where(ok[:, None], normalize(pr), D)
         # diffuse transmission
         if fm.tdif.max() > FTINY:
-            cdt, ndt, _ = _component(mats, fm, 2, surf, P, D, n0, T, col, n)
+            cdt, ndt, _ = _component(mats, fm.chains[2], surf, P, D, Ng, n0, T, memo)
             self.ctd[sel] = fm.tdif * cdt
             self.ntd[sel] = ndt
         # specular reflection
-        cr, nr, _ = _component(mats, fm, 0, surf, P, D, n0, T, col, n)
+        cr, nr, _ = _component(mats, fm.chains[0], surf, P, D, Ng, n0, T, memo)
         rs, ru, rv = fm.values(fm.rs, fm.env(P, D, Ng, nr, T), k)
         rv = np.where(ru > FTINY, rv, 0.0)
         rs = np.where(rs > FTINY, rs, 0.0)
