@@ -129,13 +129,17 @@ def _agree(ours, err, ref, rel):
 
 
 @pytest.mark.radiance
-def test_prism1_panel_carries_the_sun_onto_the_ceiling(tmp_path, radiance):
+@pytest.mark.parametrize("xform,e", [("", "0 0.8660254 0.5"), (" -rz 90", "0.8660254 0 0.5")])
+def test_prism1_panel_carries_the_sun_onto_the_ceiling(tmp_path, radiance, xform, e):
     """Ceiling points see the virtual sun in the direction -e = (0, -.866, -.5): E = L w coef
     cos, with coef = 0.9 |Rdot| = 0.9 * 0.866 at the panel and cos = 0.5 at a downward
     sensor, 237.1 lux; the floor (black) gets the ceiling's reflection (-ab 1); DxA aims the
-    shadow rays, ordinary rays are all sent along (0, .866, .5)."""
-    p = _room(tmp_path, "void prism1 panel_mat\n5 coef dx dy dz redirect.cal\n0\n"
-              "4 0 0.8660254 0.5 0.9\n", REDIRECT_CAL, "prism1.rad")
+    shadow rays, ordinary rays are all sent along e. With the function's transform -rz 90 the
+    same world direction e is given in the function's own coordinates (DxA.. are turned into
+    them and the directions back), so the answers are the same."""
+    nwords = 5 + len(xform.split())
+    p = _room(tmp_path, f"void prism1 panel_mat\n{nwords} coef dx dy dz redirect.cal{xform}\n"
+              f"0\n4 {e} 0.9\n", REDIRECT_CAL, "prism1.rad")
     exact = 179 * L_SUN * OMEGA * 0.9 * np.sqrt(0.75) * 0.5
     lux, err = daylum_lux(p, CEILING, samples=64, direct_only=True)
     ref0 = rtrace_lux(radiance, p, CEILING, "-ab", "0")
