@@ -14,8 +14,11 @@ degrees) for v. These are real rtrace's conventions, found with random matrices 
 entry differs (tests/modifiers/test_klems.py). The extra
 diffuse arguments add Lambertian front/back reflection and transmission. Tensor-tree data
 is refused (``daylum.modifiers.bsdf``). Sampling is cosine-weighted on the reflected or
-transmitted side (patch-importance sampling is future work); ``thick`` is ignored and shadow
-rays do not pass the surface (light through it is counted where paths scatter on it).
+transmitted side (patch-importance sampling is future work). As in rtrace, shadow rays stop
+at a BSDF (light through it is counted where paths scatter on it, with next-event
+estimation there), and ``thick`` is taken as 0. aBSDF (``mod aBSDF id 5+ BSDFfile ux uy uz
+funcfile transform``) splits off the transmission peak (``daylum.modifiers.klems_peak``):
+shadow rays and every other ray pass straight through with it, the rest scatters.
 """
 
 from __future__ import annotations
@@ -101,6 +104,9 @@ class _Basis:
         self.nphi = np.array([r[2] for r in rings], np.int64)
         self.start = np.concatenate([[0], np.cumsum(self.nphi)[:-1]])
         self.n = int(self.nphi.sum())
+        s2 = np.sin(np.radians(self.hi)) ** 2 - np.sin(np.radians(self.lo)) ** 2
+        #: projected solid angle of each patch, pi (sin^2 hi - sin^2 lo) / nphi
+        self.psa = np.repeat(np.pi * s2 / self.nphi, self.nphi)
 
     def index(self, v: np.ndarray, flip: float) -> np.ndarray:
         """Patch index (k,) of local directions v (k, 3) on their own hemisphere."""
@@ -113,22 +119,27 @@ class _Basis:
 
 
 class KlemsMaterial:
-    """One BSDF primitive with Klems data, compiled."""
+    """One BSDF or aBSDF primitive with Klems data, compiled."""
 
     type = "BSDF"
 
     def __init__(self, mod):
         p = mod.prim
-        if len(p.sargs) < 6:
-            raise fail(mod, "needs 6 or more string arguments")
+        #: aBSDF: the peak of the transmission passes straight on (daylum.modifiers.klems_peak)
+        self.absdf = p.type == "aBSDF"
+        off = 0 if self.absdf else 1          # BSDF has the thickness first
+        if len(p.sargs) < 5 + off:
+            raise fail(mod, f"needs {5 + off} or more string arguments")
         path = file_arg(mod, 0)
         if path not in _CACHE:
             _CACHE[path] = KlemsData(mod, path)
         self.data = _CACHE[path]
         self.mod = mod
         self.prog = cal_program(mod, file_arg(mod, 1))
-        self.up = [self.prog.evaluator(e) for e in p.sargs[2:5]]
-        self.xf = transform(mod, 6)
+        self.up = [self.prog.evaluator(e) for e in p.sargs[1 + off:4 + off]]
+        self.xf = transform(mod, 5 + off)
+        bases = [b for _, rb, cb in self.data.blocks.values() for b in (rb, cb)]
+        self.minpsa = float(min(b.psa.min() for b in bases))
         self.rargs = rargs(mod)
         r = np.zeros(9)
         r[:len(self.rargs[:9])] = self.rargs[:9]
@@ -148,6 +159,21 @@ class KlemsMaterial:
         y = np.cross(Ng, x)
         return x, y, Ng
 
+    def local(self, v, x, y, z):
+        """Directions v (k, 3) in the local frame x, y, z (each (k, 3))."""
+        return np.column_stack([dot(v, x), dot(v, y), dot(v, z)])
+
+    def shadow_pass(self, P, D, N, t) -> np.ndarray:
+        """Straight-through transmission (k, 3) for shadow rays along D hitting at P (normals
+        N, distances t): aBSDF's through part, 0 for BSDF (rtrace blocks them at a thin BSDF)."""
+        if not self.absdf:
+            return np.zeros((len(D), 3))
+        from daylum.modifiers.klems_peak import through
+
+        x, y, z = self.frame(P, D, N, t)
+        c, _, _ = through(self, self.local(-D, x, y, z))
+        return np.repeat(c[:, None], 3, axis=1)
+
     def value(self, wl, vl) -> np.ndarray:
         """BSDF (k,) for local light directions wl and view directions vl (both outward)."""
         out = np.zeros(len(wl))
@@ -164,9 +190,15 @@ class KlemsMaterial:
 
 
 class KlemsLobes:
-    """BSDF of Klems materials at k hits (interface of ward.Lobes)."""
+    """BSDF of Klems materials at k hits (interface of ward.Lobes).
+
+    Cosine-weighted sampling of the reflected or transmitted side; on aBSDF lanes with a
+    through part c (``klems_peak``) a straight-through delta lobe is chosen with probability
+    ``pthru`` and the scattered value inside the peak cone is fmin + surround."""
 
     def __init__(self, fms, mm, P, D, Ng, n, col, T):
+        from daylum.modifiers.klems_peak import through
+
         k = len(D)
         self.n = n
         self.wo = -D
@@ -175,6 +207,10 @@ class KlemsLobes:
         self.z = np.zeros((k, 3))
         self.cd = np.zeros((k, 3))
         self.ctd = np.zeros((k, 3))
+        self.cthru = np.zeros((k, 3))
+        self.surr = np.zeros(k)
+        self.fmin = np.zeros(k)
+        self.minpsa = np.zeros(k)
         self.groups = []
         front = dot(D, Ng) < 0
         for mid in np.unique(mm):
@@ -183,10 +219,16 @@ class KlemsLobes:
             self.x[sel], self.y[sel], self.z[sel] = fm.frame(P[sel], D[sel], Ng[sel], T[sel])
             self.cd[sel] = np.where(front[sel, None], fm.rf, fm.rb) * col[sel]
             self.ctd[sel] = fm.td * col[sel]
+            if fm.absdf:
+                c, self.surr[sel], self.fmin[sel] = through(fm, self._local(-D[sel], sel))
+                self.cthru[sel] = c[:, None] * col[sel]
+                self.minpsa[sel] = fm.minpsa
             self.groups.append((sel, fm))
         self.which = np.empty(k, np.int64)
         for g, (sel, _) in enumerate(self.groups):
             self.which[sel] = g
+        lum = self.cthru @ np.array([0.265, 0.670, 0.065])
+        self.pthru = np.where(lum > 0, np.clip(lum, 0.1, 0.9), 0.0)
         self.prob = np.full((k, 2), 0.5)
         self.alive = np.ones(k, bool)
 
@@ -194,6 +236,8 @@ class KlemsLobes:
         return np.column_stack([dot(v, self.x[L]), dot(v, self.y[L]), dot(v, self.z[L])])
 
     def eval(self, wi, sel=None):
+        from daylum.modifiers.klems_peak import in_cone
+
         L = np.arange(len(self.n)) if sel is None else np.asarray(sel)
         cosi = dot(self.n[L], wi)
         up = cosi > 0
@@ -205,9 +249,15 @@ class KlemsLobes:
             j = np.flatnonzero(self.which[L] == g)
             if len(j):
                 f[j] = fm.value(wl[j], vl[j])
+        peak = self.pthru[L] > 0
+        if np.any(peak):
+            j = np.flatnonzero(peak)
+            cone = in_cone(wl[j], vl[j], self.minpsa[L[j]])
+            jj = j[cone]
+            f[jj] = self.fmin[L[jj]] + self.surr[L[jj]]
         fd = np.where(up[:, None], self.cd[L], self.ctd[L]) / np.pi
         fc = (f[:, None] + fd) * acos[:, None]
-        pdf = 0.5 * acos / np.pi
+        pdf = (1.0 - self.pthru[L]) * 0.5 * acos / np.pi
         return fc, pdf
 
     def sample(self, u0, u1, u2):
@@ -217,11 +267,17 @@ class KlemsLobes:
         r = np.sqrt(u1)
         phi = 2 * np.pi * u2
         z = np.sqrt(np.maximum(0.0, 1 - u1))
+        thru = u0 < self.pthru
+        us = (u0 - self.pthru) / np.maximum(1.0 - self.pthru, 1e-300)
         wi = (r * np.cos(phi))[:, None] * t + (r * np.sin(phi))[:, None] * s \
-            + np.where(u0 < 0.5, z, -z)[:, None] * self.n
+            + np.where(us < 0.5, z, -z)[:, None] * self.n
+        wi = np.where(thru[:, None], -self.wo, wi)
         fc, pdf = self.eval(wi)
         weight = fc / np.maximum(pdf, 1e-300)[:, None]
-        ok = (pdf > 0) & np.all(np.isfinite(weight), axis=1)
+        dw = self.cthru / np.maximum(self.pthru, 1e-300)[:, None]
+        weight = np.where(thru[:, None], dw, weight)
+        pdf = np.where(thru, 0.0, pdf)
+        ok = (thru | (pdf > 0)) & np.all(np.isfinite(weight), axis=1)
         weight = np.where(ok[:, None], weight, 0.0)
         k = len(u0)
-        return wi, weight, pdf, np.zeros(k, bool), np.zeros(k, bool), ok
+        return wi, weight, pdf, np.zeros(k, bool), thru, ok

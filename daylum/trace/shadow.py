@@ -56,7 +56,20 @@ def pass_coefficients(mats, m: np.ndarray, D: np.ndarray, N: np.ndarray, from_gl
             lob = Lobes(mats.color[mw], mats.spec[mw], mats.au[mw], mats.av[mw], mats.trans[mw],
                         mats.tspec[mw], mats.metal[mw], None, n, -D[w])
             T[w] = lob.cts
+    f = np.flatnonzero(k == kinds.FUNC)
+    if len(f) and P is not None:
+        _func_pass(mats, m, f, D, N, P, t, T)
     return T
+
+
+def _func_pass(mats, m, f, D, N, P, t, T):
+    """Function/data materials that let shadow rays through (their ``shadow_pass``)."""
+    fms = getattr(mats, "funcmats", {})
+    for mid in np.unique(m[f]):
+        sp = getattr(fms.get(int(mid)), "shadow_pass", None)
+        if sp is not None:
+            j = f[m[f] == mid]
+            T[j] = sp(P[j], D[j], N[j], t[j])
 
 
 def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
