@@ -41,6 +41,9 @@ def _rays(up=False):
     # anisotropic, roughness varying over the surface, u from expressions, A10 used
     ("void WGMDfunc m 13 void A10 rough(.08) .15 void 0 0 0 void 'cos(ang)' 'sin(ang)' 0 "
      "w.cal 0 10 .5 .4 .3 .2 .2 .2 0 0 0 .07", False),
+    # the same in the material's own coordinates (transform after the function file)
+    ("void WGMDfunc m 19 void A10 rough(.08) .15 void 0 0 0 void 'cos(ang)' 'sin(ang)' 0 "
+     "w.cal -rz 40 -t .3 0 0 0 10 .5 .4 .3 .2 .2 .2 0 0 0 .07", False),
     # seen from below: back diffuse, diffuse and rough specular transmission; the modifiers
     # see the unturned normal (Rdot < 0 from behind), as WGMDfunc does not turn the surface
     ("void brightfunc bf 2 'if(Rdot,1,.3)' . 0 0\n"
@@ -140,3 +143,35 @@ def test_bad_expression_names_primitive(tmp_path):
                               samples=1, direct_only=True, workers=1)
     msg = str(ei.value)
     assert "s.rad:2" in msg and "WGMDfunc 'm'" in msg and "novar" in msg, msg
+
+
+def test_genglaze_form_glazing(tmp_path, radiance):
+    """The form genglaze writes: mirror reflection and smooth transmission of 1 times specdata
+    patterns over (incidence angle, wavelength) with Acos(Rdot) and Acos(abs(Rdot)); a sun
+    through the pane onto a floor (the shadow ray sees the transmission at its own angle)."""
+    ang = np.linspace(0, 90, 10)
+    wl = np.linspace(380, 780, 9)
+
+    def table(f):
+        rows = [" ".join(f"{f(a, w):.4f}" for w in wl) for a in ang]
+        return "2\n0 90 10\n380 780 9\n" + "\n".join(rows) + "\n"
+
+    scene = SUN + """
+void specdata refl_spec 4 noop r.dat . 'Acos(Rdot)/DEGREE'
+0
+0
+void specdata trans_spec 4 noop t.dat . 'Acos(abs(Rdot))/DEGREE'
+0
+0
+void WGMDfunc glaze 13 refl_spec 1 0 0 trans_spec 1 0 0 void 0 0 1 . 0 9 0 0 0 0 0 0 0 0 0
+glaze polygon pane 0 0 12 -9 -9 1  9 -9 1  9 9 1  -9 9 1
+void plastic m 0 0 5 .5 .5 .5 0 0""" + FLOOR
+    write(tmp_path, {
+        "s.rad": scene,
+        "t.dat": table(lambda a, w: .75 * np.cos(np.radians(a)) ** .3 * (1 - .3 * (w - 380) / 400)),
+        "r.dat": table(lambda a, w: .08 + .5 * (a / 90) ** 4 * (.8 + .2 * (w - 380) / 400))})
+    rays = np.array([[x, y, .5, 0, 0, -1] for x, y in [(0, 0), (1, -1)]], float)
+    ref = rtrace(radiance, tmp_path, "s.rad", rays)
+    got, err = daylum_radiance(tmp_path, "s.rad", rays, samples=4)
+    assert np.all(close(got, ref, err, rel=0.01)), (got, ref)
+    assert ref[0, 2] > 1.1 * ref[0, 0]          # the spectral tilt of the data is seen
