@@ -26,11 +26,12 @@ def _light(shape: str, mat: str = "light", extra: str = "") -> str:
     return f"void {mat} lm\n0\n0\n{args}\n\nlm {shape}\n"
 
 
-def frustum_lux(pts, p0, p1, r0, r1, sign, visible=None, nv=500, nphi=2400):
+def frustum_lux(pts, p0, p1, r0, r1, sign, visible=None, nv=500, nphi=2400, weight=None):
     """Quadrature of the irradiance (lux) from the lateral surface of a frustum at sensors
     pts (n, 6): midpoint rule over height fraction v and azimuth; dA = r(v) S dv dphi with S
     the slant length; front normal sign * (radial - k a) normalised. visible(x, y) -> bool
-    (m,) adds an occlusion test (inward kinds seen through an opening)."""
+    (m,) adds an occlusion test (inward kinds seen through an opening); weight(x, y) -> (m,)
+    multiplies the radiance (a spotlight's cone and focal rule)."""
     p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
     ax = p1 - p0
     h = np.linalg.norm(ax)
@@ -61,7 +62,8 @@ def frustum_lux(pts, p0, p1, r0, r1, sign, visible=None, nv=500, nphi=2400):
         ok = (cx > 0) & (cy > 0)
         if visible is not None:
             ok &= visible(x, y)
-        out.append(LUX * np.sum(np.where(ok, cx * cy / d2 * dA, 0.0)))
+        wt = 1.0 if weight is None else weight(x, y)
+        out.append(LUX * np.sum(np.where(ok, wt * cx * cy / d2 * dA, 0.0)))
     return np.array(out)
 
 
@@ -120,6 +122,49 @@ def test_tube_inside_below_and_beside(tmp_path):
     exp = [np.pi * LUX * 0.64 / (0.64 + R2), np.pi * LUX * (R2 / (R2 + 0.25) - R2 / (R2 + 6.25)),
            frustum_lux(pts[2:], [0, 0, -1], [0, 0, 1], 0.4, 0.4, -1.0, through_disc(-1, 0.4))[0]]
     _check(lux, err, exp)
+
+
+def test_glow_tube_within_and_beyond_maxrad(tmp_path):
+    """Glow tube (radius 0.4, z -1 to 1) with maxrad 0.7, sensor on the axis at z 0.2 facing
+    up: the wall within 0.7 m is sampled directly, the rest is counted only by scattered rays;
+    the split must not change the answer E = pi L h^2 / (h^2 + R^2), h = 0.8. With maxrad 0 it
+    is all scattered rays; with maxrad -1 it lights nothing."""
+    exp = np.pi * LUX * 0.64 / 0.80
+    for maxrad, want in (("0.7", exp), ("0", exp), ("-1", 0.0)):
+        p = write_scene(tmp_path, _light("tube t\n0\n0\n7 0 0 -1  0 0 1  0.4\n", "glow", maxrad))
+        lux, err = daylum_lux(p, [[0, 0, 0.2, 0, 0, 1]], samples=512, direct_only=True)
+        _check(lux, err, [want])
+
+
+def test_spotlight_cone_and_illum_cup(tmp_path):
+    """A spotlight cone (outward, 60 degree beam along -z, focal distance 0.5 behind it) and
+    an illum cup (void alternate): quadrature with the spotlight's beam test and Radiance's
+    focal rule (radiance times (d / (d + f))^2, as rtrace does for polygon spotlights); the
+    illum lights like a light of the same colour (counted once)."""
+    cone = "cone c\n0\n0\n8 0 0 2  0 0 2.3  0.05 0.3\n"
+    spot = "void spotlight lm 0 0 7 1000 1000 1000 60  0 0 -0.5\n\nlm " + cone
+    p = write_scene(tmp_path, spot, "spot.rad")
+    pts = [[0, 0, 0, 0, 0, 1], [0.6, 0.3, 0, 0, 0, 1], [2.0, 0, 0, 0, 0, 1]]
+    lux, err = daylum_lux(p, pts, samples=512, direct_only=True)
+
+    def beam(x, y):
+        w = x - y
+        d = np.linalg.norm(w, axis=1)
+        inside = -w[:, 2] / d >= np.cos(np.radians(30))
+        return np.where(inside, (d / (d + 0.5)) ** 2, 0.0)
+
+    exp = frustum_lux(pts, [0, 0, 2], [0, 0, 2.3], 0.05, 0.3, 1.0, weight=beam)
+    assert exp[2] == 0 and exp[0] > 0
+    _check(lux, err, exp)
+    cup = "cup u\n0\n0\n8 0 0 2  0 0 2.3  0.3 0.1\n"
+    pi_ = write_scene(tmp_path, _light(cup, "illum"), "illum.rad")
+    pl = write_scene(tmp_path, _light(cup), "light.rad")
+    pts = [[0, 0, 0, 0, 0, 1], [0.2, 0.1, 2.1, 0, 0, 1], [0.1, 0, 2.2, 1, 0, 0]]
+    li, ei = daylum_lux(pi_, pts, samples=512, bounces=3)
+    ll, el = daylum_lux(pl, pts, samples=512, bounces=3)
+    _check(li, ei, ll)
+    exp = frustum_lux(pts[:1], [0, 0, 2], [0, 0, 2.3], 0.3, 0.1, -1.0, through_disc(2, 0.3))
+    _check(li[:1], ei[:1], exp)
 
 
 def test_long_tube_seen_from_beside_hides_its_inside(tmp_path):
