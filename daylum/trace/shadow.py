@@ -3,7 +3,10 @@
 As in Radiance, a shadow ray towards a source continues straight through glass and smooth
 specular transmitters with their transmission, through invisible surfaces, and through an
 illum's alternate material when the source is not a glow (glow never lights the far side of
-an illum); any other surface, or any other emitter, blocks it.
+an illum); function materials with a ``shadow_pass(P, D, N, t)`` method (aBSDF's through
+part, WGMDfunc's smooth transmission) and BRTDfunc (its straight transmission expressions)
+pass it with that transmission; any other surface (thin BSDF, transfunc, transdata as in
+rtrace), or any other emitter, blocks it.
 """
 
 from __future__ import annotations
@@ -66,10 +69,28 @@ def _func_pass(mats, m, f, D, N, P, t, T):
     """Function/data materials that let shadow rays through (their ``shadow_pass``)."""
     fms = getattr(mats, "funcmats", {})
     for mid in np.unique(m[f]):
-        sp = getattr(fms.get(int(mid)), "shadow_pass", None)
+        fm = fms.get(int(mid))
+        j = f[m[f] == mid]
+        sp = getattr(fm, "shadow_pass", None)
         if sp is not None:
-            j = f[m[f] == mid]
             T[j] = sp(P[j], D[j], N[j], t[j])
+        elif getattr(fm, "type", "") == "BRTDfunc":
+            T[j] = _brtd_pass(mats, int(mid), P[j], D[j], N[j], t[j])
+
+
+def _brtd_pass(mats, mid, P, D, N, t):
+    """BRTDfunc: its straight transmission expressions (rtrace lets shadow rays through with
+    them, daylum clips negative values to 0; transfunc and transdata block shadow rays in
+    rtrace, so they do here too)."""
+    from daylum.modifiers.funcmat import FuncLobes
+
+    n = np.where((dot(D, N) < 0)[:, None], N, -N)
+    col = np.ones((len(D), 3))
+    chain = mats.chains[mid]
+    if chain:
+        col = chain.evaluate(P, D, n, t)
+    lob = FuncLobes(mats.funcmats, np.full(len(D), mid), P, D, N, n, col)
+    return np.maximum(lob.cts, 0.0)
 
 
 def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
