@@ -249,10 +249,11 @@ def compile_material(mod) -> dict:
             return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
         refuse(mod)
     if mod.prim.type == "WGMDfunc":
+        from daylum.materials.patterns import PatternChain
         from daylum.modifiers.wgmd import WGMDMaterial
 
-        fm = WGMDMaterial(mod)
-        return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
+        fm = WGMDMaterial(mod)   # evaluates its own modifiers (unturned normal, per component)
+        return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color, "chain": PatternChain([])}
     if mod.prim.type == "aBSDF":
         from daylum.modifiers.bsdf import refuse
 
