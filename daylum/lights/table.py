@@ -140,8 +140,13 @@ def build_lights(scene, geom, mats) -> LightTable:
                 if gs.kind == "polygon" and _diffusing(mats, m)]
         if tris:
             diffusers = Portals(np.concatenate(tris))
-    return LightTable(mats, local, len(geom.surfaces), distant, sky, portals, virtual,
-                      diffusers)
+    table = LightTable(mats, local, len(geom.surfaces), distant, sky, portals, virtual,
+                       diffusers)
+    from daylum.lights.virtual import find_virtual_locals
+
+    #: local sources seen in planar mirrors (daylum.trace.virtual_local)
+    table.virtual_local = find_virtual_locals(geom, mats, local)
+    return table
 
 
 def _diffusing(mats, m) -> bool:

@@ -128,3 +128,73 @@ def find_virtual_suns(geom, mats, distant) -> list[VirtualSun]:
                 out += prism_virtuals(gs, int(m), prisms[int(m)], int(s), distant.dirs[s],
                                       nsurf, frame)
     return out
+
+
+#: at most this many (mirror, local source) pairs get virtual sources (else none: scattered
+#: rays alone carry local light through mirrors)
+MAX_VIRTUAL_LOCAL = 256
+_LOCAL_KINDS = (kinds.LIGHT, kinds.SPOT, kinds.ILLUM)
+
+
+class VirtualLocal:
+    """A local light source (light, spotlight, illum) seen in one planar mirror polygon.
+
+    surf, mat : the mirror; src : index into the LightTable's local sources; normal, point :
+    the mirror plane; key : the path-state tag (the mirror's surface index). Points in front
+    of the mirror sample the source from their mirror image (``image``): the reflected path
+    x -> mirror -> y is as long as the straight one from the image to y.
+    """
+
+    def __init__(self, gs, mat, src):
+        self.surf = gs.index
+        self.mat = mat
+        self.src = src
+        self.normal = np.asarray(gs.normal, float)
+        self.point = _centre(gs)
+        self.key = gs.index
+
+    def usable(self, x: np.ndarray) -> np.ndarray:
+        """(n,) bool: points x in front of the mirror."""
+        return (x - self.point) @ self.normal > 0
+
+    def image(self, x: np.ndarray) -> np.ndarray:
+        """Mirror images (n, 3) of points x (n, 3)."""
+        return x - 2 * ((x - self.point) @ self.normal)[:, None] * self.normal
+
+    def reflect(self, d: np.ndarray) -> np.ndarray:
+        """Directions (n, 3) reflected in the mirror plane."""
+        return d - 2 * (d @ self.normal)[:, None] * self.normal
+
+
+def _source_extent(src):
+    """Points (k, 3) and a radius that bound a local source (to test which side it is on)."""
+    if getattr(src, "tris", None) is not None:
+        return np.asarray(src.tris, float).reshape(-1, 3), 0.0
+    if getattr(src, "c", None) is not None:
+        return np.asarray(src.c, float)[None], float(getattr(src, "r", 0.0) or
+                                                    getattr(src, "r1", 0.0))
+    sh = src.shape
+    if getattr(sh, "p0", None) is not None:
+        return np.array([sh.p0, sh.p1], float), float(max(sh.r0, sh.r1))
+    return np.asarray(sh.centre, float)[None], float(getattr(sh, "radius", 0.0))
+
+
+def find_virtual_locals(geom, mats, local) -> list[VirtualLocal]:
+    """Virtual sources for every planar mirror polygon and local light source in front of it."""
+    if not local:
+        return []
+    out = []
+    for gs, m in zip(geom.surfaces, mats.surf_mat):
+        if mats.kind[m] != kinds.MIRROR or gs.kind != "polygon":
+            continue
+        n = np.asarray(gs.normal, float)
+        p0 = _centre(gs)
+        for i, src in enumerate(local):
+            if mats.kind[src.mat] not in _LOCAL_KINDS or src.surf == gs.index:
+                continue
+            pts, r = _source_extent(src)
+            if np.max((pts - p0) @ n) + r > 0:
+                out.append(VirtualLocal(gs, int(m), i))
+                if len(out) > MAX_VIRTUAL_LOCAL:
+                    return []
+    return out

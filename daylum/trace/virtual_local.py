@@ -1,0 +1,75 @@
+"""Next-event estimation of local light sources seen in planar mirrors (virtual sources).
+
+For a point x in front of a mirror, a point y on the source is sampled from x's mirror
+image x' (the reflected path x -> mirror -> y has the length and the solid angle of the
+straight one x' -> y); the shadow ray from x along the reflected direction must reach that
+mirror first, and from the mirror point the source. The light is counted here only: a
+scattered path reaching the source by that mirror right after a diffuse event adds nothing
+(``daylum.trace.emission.emitter_hits``), as in Radiance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from daylum.geometry.hits import offset_origins
+from daylum.materials import kinds
+from daylum.trace.rng import uniform
+from daylum.trace.shadow import reach, transmit
+
+#: up to this many (mirror, source) pairs are each sampled at every vertex; with more, one
+#: pair is chosen per vertex (uniformly) and its estimate divided by the choice probability
+ALL_PAIRS = 8
+
+
+def virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out) -> None:
+    """Add (in place, ``out`` (m, 3)) the light of local sources through planar mirrors."""
+    from daylum.trace.nee import _pair, local_emission, spot_factor
+
+    lights, mats, geom = ctx.lights, ctx.mats, ctx.geom
+    vl = getattr(lights, "virtual_local", ())
+    if not vl:
+        return
+    m = len(P)
+    K = len(vl)
+    if K <= ALL_PAIRS:
+        plan = [(j, np.arange(m), 1.0) for j in range(K)]
+    else:
+        pick = np.minimum((uniform(keys, dimbase + 500) * K).astype(int), K - 1)
+        plan = [(j, np.flatnonzero(pick == j), float(K)) for j in np.unique(pick)]
+    for j, lanes, inv_p in plan:
+        v = vl[j]
+        lanes = lanes[v.usable(P[lanes])]
+        if len(lanes) == 0:
+            continue
+        src = lights.local[v.src]
+        base = dimbase + 600 + 4 * (j if K <= ALL_PAIRS else 0)
+        u1, u2 = _pair(keys, lanes, base, qmc)
+        u3 = uniform(keys[lanes], base + 2)
+        wr, dist, pdf, y, ny = src.sample(v.image(P[lanes]), u1, u2, u3)
+        Le = local_emission(mats, src, wr, dist, y, ny)
+        good = (pdf > 0) & np.any(Le > 0, axis=1) & v.usable(y)
+        if not np.any(good):
+            continue
+        lanes, wr, dist, pdf, Le = lanes[good], wr[good], dist[good], pdf[good], Le[good]
+        wi = v.reflect(wr)
+        fc, _ = evalf(wi, lanes)
+        ok = np.any(fc > 0, axis=1)
+        if not np.any(ok):
+            continue
+        lanes, wr, wi, dist, pdf, Le, fc = (a[ok] for a in (lanes, wr, wi, dist, pdf, Le, fc))
+        org = offset_origins(P[lanes], Ng[lanes], eps[lanes], wi)
+        T1, Pm, Nm, hit = reach(geom, mats, org, wi, v.surf)
+        if not np.any(hit):
+            continue
+        lanes, wr, wi, dist, pdf, Le, fc, T1, Pm, Nm = (
+            a[hit] for a in (lanes, wr, wi, dist, pdf, Le, fc, T1, Pm, Nm))
+        if mats.kind[src.mat] == kinds.SPOT:
+            Le = Le * spot_factor(mats, src.mat, dist, src.flen)[:, None]
+        c = fc * Le * T1 * mats.color[v.mat] * (inv_p / pdf)[:, None]
+        t1 = np.einsum("ij,ij->i", Pm - P[lanes], wi)
+        o2 = offset_origins(Pm, Nm, geom.eps_at(Pm), wr)
+        rem = dist - t1 - np.einsum("ij,ij->i", o2 - Pm, wr)
+        T2 = transmit(geom, mats, o2, wr, rem, np.zeros(len(lanes), bool),
+                      np.full(len(lanes), src.surf), getattr(ctx, "anti_sub", None))
+        np.add.at(out, lanes, c * T2)
