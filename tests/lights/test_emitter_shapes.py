@@ -284,9 +284,19 @@ def test_lights_in_instances_equal_the_lamp_written_out_flat(tmp_path, radiance)
 
 
 @pytest.mark.radiance
-def test_cone_cup_tube_in_instances_equal_the_flat_lamp(tmp_path, radiance):
-    """Cone, cup and tube lights in two instances equal the lamp written out flat by xform."""
-    pi, pf = _instanced_and_flat(tmp_path, radiance, LAMP_B)
+def test_cone_cup_tube_in_nested_instances_equal_the_flat_lamp(tmp_path, radiance):
+    """Cone, cup and tube lights two instance levels deep (a pair of lamps, placed twice)
+    equal the four lamps written out flat by xform with the composed transforms."""
+    (tmp_path / "lamp.rad").write_text(LAMP_B)
+    inner = [["-rz", "20"], ["-s", "0.8", "-t", "0.5", "0", "0"]]
+    (tmp_path / "pair.rad").write_text("".join(
+        f"void instance l{i}\n{1 + len(a)} lamp.rad {' '.join(a)}\n0\n0\n"
+        for i, a in enumerate(inner)))
+    pi = write_scene(tmp_path, "".join(
+        f"void instance p{i}\n{1 + len(a)} pair.rad {' '.join(a)}\n0\n0\n"
+        for i, a in enumerate(PLACES)), "room_inst.rad")
+    pf = write_scene(tmp_path, "".join(radiance("xform", *a, *b, "lamp.rad", cwd=tmp_path)
+                                       for b in PLACES for a in inner), "room_flat.rad")
     li, ei = daylum_lux(pi, SENSORS, samples=256, direct_only=True)
     lf, ef = daylum_lux(pf, SENSORS, samples=256, direct_only=True)
     assert np.all(np.abs(li - lf) <= 4 * np.hypot(ei, ef) + 1e-3 * lf), (li, lf)
