@@ -182,11 +182,22 @@ class KlemsMaterial:
         for name, sel in (("Reflection Back", lf & vf), ("Reflection Front", ~lf & ~vf),
                           ("Transmission Front", lf & ~vf), ("Transmission Back", ~lf & vf)):
             j = np.flatnonzero(sel)
-            if len(j) == 0 or name not in self.data.blocks:
+            if len(j) == 0:
                 continue
+            a, b = wl[j], vl[j]
+            if name not in self.data.blocks:
+                # one transmission block only: the other by reciprocity (light and view
+                # swap roles), as rtrace does; a missing reflection block reflects nothing
+                name = _OTHER.get(name)
+                if name not in self.data.blocks:
+                    continue
+                a, b = b, a
             M, rb, cb = self.data.blocks[name]
-            out[j] = M[rb.index(wl[j], LIGHT_FLIP), cb.index(vl[j], VIEW_FLIP)]
+            out[j] = M[rb.index(a, LIGHT_FLIP), cb.index(b, VIEW_FLIP)]
         return out
+
+
+_OTHER = {"Transmission Front": "Transmission Back", "Transmission Back": "Transmission Front"}
 
 
 class KlemsLobes:

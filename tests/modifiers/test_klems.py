@@ -107,3 +107,19 @@ def test_bsdf2klems_file_vs_rtrace(klems_file, radiance, facing):
     got = daylum_radiance(klems_file, "s.rad", rays, samples=4)[0][:, 1]
     assert np.all(ref > 0)
     assert np.all(np.abs(got / ref - 1) < 0.005), got / ref
+
+
+@pytest.mark.parametrize("side", [+1, -1])
+def test_single_transmission_block_by_reciprocity(tmp_path, radiance, side):
+    """A file with "Transmission Front" only: light from behind uses it with light and view
+    swapped (reciprocity), as rtrace does; within 0.5 %."""
+    rng = np.random.default_rng(3)
+    write_klems(tmp_path / "k.xml", {"Transmission Front": rng.uniform(0.02, 0.3, (N, N))})
+    sun, _ = _sun((0, 0, 1), 37, side)
+    write(tmp_path, {"s.rad": sun + "void BSDF m 6 0 k.xml 0 1 0 .\n0\n0\n" + POLY[+1]})
+    rays = _rays((0, 0, 1), seed=4)
+    rays = rays[(rays[:, 5] > 0) == (side > 0)]          # viewers on the far side
+    ref = rtrace(radiance, tmp_path, "s.rad", rays, "-ss", "0", "-st", "1")[:, 1]
+    got = daylum_radiance(tmp_path, "s.rad", rays, samples=4)[0][:, 1]
+    assert len(ref) >= 6 and np.all(ref > 0)
+    assert np.all(np.abs(got / ref - 1) < 0.005), got / ref
