@@ -202,6 +202,35 @@ def test_bubble_inside_and_outside(tmp_path):
     _check(lux, err, [np.pi * LUX, np.pi * LUX, 0.0], rel=0.005)
 
 
+def test_spotlight_bubble_from_inside(tmp_path):
+    """Spotlight bubble (radius 1, centre z 0.3), 90 degree beam along -z, focal distance
+    0.4: the one bubble kind sampled directly (uniform directions from inside). Quadrature
+    over directions w from the sensor: E = int L [-w . aim >= cos 45] (d / (d + f))^2 cos dw,
+    d the distance to the bubble along w."""
+    spot = "void spotlight lm 0 0 7 1000 1000 1000 90  0 0 -0.4\n\nlm bubble b 0 0 4 0 0 0.3 1\n"
+    p = write_scene(tmp_path, spot)
+    pts = [[0, 0, 0, 0, 0, 1], [0.3, 0.2, 0.1, 0.6, 0, 0.8], [0.2, 0, 0.5, 1, 0, 0]]
+    lux, err = daylum_lux(p, pts, samples=512, direct_only=True)
+    n = 1200
+    ct = 1 - 2 * (np.arange(n) + 0.5) / n  # cos(theta) uniform: equal solid angles
+    ph = (np.arange(2 * n) + 0.5) / (2 * n) * 2 * np.pi
+    CT, PH = np.meshgrid(ct, ph, indexing="ij")
+    st = np.sqrt(1 - CT**2)
+    w = np.stack([st * np.cos(PH), st * np.sin(PH), CT], axis=-1).reshape(-1, 3)
+    dw = 4 * np.pi / len(w)
+    exp = []
+    for row in pts:
+        x, nx = np.array(row[:3]), np.array(row[3:])
+        f = x - [0, 0, 0.3]
+        b = w @ f
+        d = -b + np.sqrt(b * b - (f @ f - 1))
+        cos = w @ nx
+        beam = w[:, 2] >= np.cos(np.radians(45))  # -w . aim with aim (0, 0, -1)
+        exp.append(LUX * np.sum(np.where(beam & (cos > 0), (d / (d + 0.4)) ** 2 * cos, 0)) * dw)
+    assert min(exp) > 0
+    _check(lux, err, exp)
+
+
 CLOSED_BOX_OBJ = """\
 v 0 0 0
 v 1 0 0
