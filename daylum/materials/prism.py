@@ -9,7 +9,8 @@ neither reflects nor transmits anything else. As in Radiance:
 - an ordinary ray sees DxA = DyA = DzA = 0; a shadow ray aimed at a light source through the
   surface sees (DxA, DyA, DzA) = the unit direction to that source (function coordinates), so
   a function can aim such rays exactly at the source;
-- a coefficient <= 0 (or an invalid direction) redirects nothing;
+- a coefficient <= 0, or an invalid direction (zero length, or NaN: Radiance's "compute
+  error"), redirects nothing;
 - the function's variables are those of the hit (Dx.. the arriving direction, Nx.. the
   surface's front normal, not turned to the ray, Rdot = -D.N, T its distance);
 - virtual light sources are made from the redirection at the centre of each planar prism
@@ -48,7 +49,7 @@ class PrismMaterial:
         for k in range(self.nredirect):
             words = p.sargs[4 * k:4 * k + 4]
             try:
-                self.exprs.append([self.prog.evaluator(w) for w in words])
+                self.exprs.append([self.prog.evaluator(w, nan="keep") for w in words])
             except CalError as err:
                 raise SceneError(f"{p.type} '{p.id}': {err}", p.file, p.line) from None
 
