@@ -16,7 +16,8 @@ flat 1 over 380..780 nm gives (1, 1, 1) as for the other spectral types
 Facts checked against rtrace (Radiance 6.0a): it refuses a picture without a
 WAVELENGTH_SPLITS line or with more than 24 components ("bad hyperspectral image"); daylum
 refuses the first too (with the fix in the message) and accepts any number of components.
-Only flat (uncompressed) scanlines are read, which is what rcomb -fc writes.
+Only flat scanlines are read: rtrace -co+ -fac and rcomb -fc write them (no Radiance tool
+here writes run-length encoded spectral scanlines, so that form is refused with a message).
 """
 
 from __future__ import annotations
@@ -104,8 +105,9 @@ def decode_spectral_picture(data: bytes, file: str = "<picture>") -> SpectralPic
     size = res.scan_count * res.scan_length * step
     if len(data) - off != size:
         raise DataError(f"hyperspectral picture data has {len(data) - off} bytes, flat "
-                        f"{res.width}x{res.height}x{step} needs {size} (run-length encoded "
-                        "spectral scanlines are not read)", file)
+                        f"{res.width}x{res.height}x{step} needs {size} (only flat spectral "
+                        "scanlines are read, as rtrace -co+ -fac and rcomb -fc write them)",
+                        file)
     px = np.frombuffer(data, np.uint8, size, off).reshape(res.scan_count, res.scan_length, step)
     ex = px[..., ncomp].astype(np.int64)
     f = np.where(ex > 0, np.ldexp(1.0, ex - 136), 0.0)

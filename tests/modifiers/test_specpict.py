@@ -117,3 +117,37 @@ def test_too_few_arguments_named_at_load(tmp_path):
     with pytest.raises(SceneError) as ei:
         daylum.scene.load(tmp_path / "s.rad")
     assert "s.rad:1" in str(ei.value), str(ei.value)
+
+
+def test_reads_rtrace_spectral_output_and_uses_it(tmp_path, radiance):
+    """rtrace -co+ -fac writes a hyperspectral picture of a spectrally varying glow; daylum
+    reads the same values rtrace prints with -faa (to the 8-bit quantisation), then a
+    specpict on that picture matches rtrace looking at it."""
+    scene = """void specfunc sf 2 s f.cal 0 2 380 780
+sf glow g 0 0 4 1 1 1 0
+g polygon p 0 0 12 0 0 0  1 0 0  1 1 0  0 1 0
+"""
+    write(tmp_path, {"r.rad": scene, "f.cal": "s(w) = .2 + .6 * (w - 380) / 400 * Px;\n"
+                     "sf2(v, w) = v;\n"})
+    oct_ = radiance("oconv", "r.rad", cwd=tmp_path, text=False)
+    (tmp_path / "r.oct").write_bytes(oct_)
+    w, h = 12, 8
+    xs = (np.arange(w) + .5) / w
+    ys = (np.arange(h)[::-1] + .5) / h
+    rays = "".join(f"{x} {y} 1 0 0 -1\n" for y in ys for x in xs)
+    opts = ["-h+", "-cs", "8", "-co+", "-ab", "0", "-x", str(w), "-y", str(h)]
+    pic = radiance("rtrace", *opts, "-fac", "r.oct", input=rays.encode(), cwd=tmp_path,
+                   text=False)
+    (tmp_path / "t.hsr").write_bytes(pic)
+    txt = radiance("rtrace", "-h", "-cs", "8", "-co+", "-ab", "0", "-faa", "r.oct", input=rays,
+                   cwd=tmp_path)
+    ref = np.array(txt.split(), float).reshape(h, w, 8)
+    got = decode_spectral_picture(pic).values
+    assert got.shape == (h, w, 8)
+    assert np.allclose(got, ref, rtol=1 / 64, atol=1e-3), np.abs(got - ref).max()
+    assert np.ptp(got[..., 0]) > 0.2                     # varies along x, long bands
+    scene2 = "void specpict sp 5 sf2 t.hsr f.cal Px Py 0 0\n" + GLOW
+    rays2 = _rays([[.2, .3], [1.1, .6]])
+    got2 = _trace(tmp_path, scene2, rays2)
+    ref2 = rtrace(radiance, tmp_path, "s.rad", rays2)
+    assert np.allclose(got2, ref2, rtol=0.02), (got2, ref2)
