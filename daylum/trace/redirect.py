@@ -4,9 +4,9 @@ Radiance adds the light of both redirections of a prism2 (each times its coeffic
 path tracer follows one, chosen with probability proportional to its coefficient, and
 carries the sum of the coefficients as its weight (unbiased, the same mean). Ordinary rays
 see DxA = DyA = DzA = 0 (``daylum.materials.prism``). The event is specular: after a diffuse
-or glossy event the path remembers the surface and redirection (state ``vm``, the virtual
-source key) so that the sun reached through it, already counted by its virtual source
-(``daylum.lights.virtual``), is not counted again.
+or glossy event at a point its virtual sun lights, the path remembers the surface and
+redirection (state ``vm``, the virtual source key) so that the sun reached through it,
+already counted by that virtual source (``daylum.lights.virtual``), is not counted again.
 """
 
 from __future__ import annotations
@@ -48,8 +48,17 @@ def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, dims):
     newS["beta"][i] = S["beta"][i] * tot[:, None]
     newS["d"][i] = np.where(ok[:, None], d, S["d"][i])
     newS["o"][i] = offset_origins(H.P[i], H.N[i], H.eps[i], newS["d"][i])
+    # tagged only where a virtual sun of this surface and redirection lights the last diffuse
+    # point (S["prev"]): elsewhere the path alone carries the redirected sun
+    key = surf + k * nsurf
     single = ~S["delta"][i] & (S["vm"][i] == -1)
-    newS["vm"][i] = np.where(single, surf + k * nsurf, -2)
+    covered = np.zeros(len(i), bool)
+    for v in ctx.lights.virtual:
+        if v.prism is not None:
+            at = single & (key == v.key)
+            if np.any(at):
+                covered[at] |= v.usable(S["prev"][i[at]])
+    newS["vm"][i] = np.where(single & covered, key, -2)
     newS["delta"][i] = True
     newS["prev"][i] = H.P[i]
     keep[i] = ok
