@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.materials import kinds
 from daylum.trace.sampling import dot, uniform_cone
 
 SAMPLEABLE = ("polygon", "mesh", "sphere", "bubble", "ring", "cone", "cup", "cylinder", "tube")
@@ -57,7 +58,9 @@ class LocalSource:
         elif self.kind == "bubble":
             from daylum.lights.quadric import Bubble
 
-            self.quad = Bubble(shape.centre, shape.radius)
+            spot = mats is not None and mats.kind[mat] == kinds.SPOT
+            self.quad = Bubble(shape.centre, shape.radius, -self.aim if spot else None,
+                               float(mats.spot_cos[mat]) if spot else -1.0)
         elif self.kind == "sphere":
             self.c = np.asarray(shape.centre, float)
             self.r = float(shape.radius)

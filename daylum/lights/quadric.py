@@ -13,15 +13,15 @@ half-width alpha. The area pdf is pi / (A alpha); A the lateral area. Inward kin
 tube) seen from outside their volume can hide part of that arc behind their own near wall,
 which is tested exactly with the cone kernel of ``daylum.geometry.quadrics``.
 
-Bubble: from inside, directions uniform over the sphere (pdf 1 / 4 pi); from outside nothing
-of the inner side is visible (the near side's back hides it).
+Bubble: from inside, directions uniform over the sphere (pdf 1 / 4 pi), or over a spotlight's
+beam only; from outside nothing of the inner side is visible (the near side's back hides it).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from daylum.trace.sampling import dot, frame
+from daylum.trace.sampling import dot, frame, uniform_cone
 
 #: a hit on the source's own surface nearer than (1 - SELF_TOL) of the sampled distance hides
 #: the sampled point (inward cones and cylinders seen from outside their volume)
@@ -109,18 +109,23 @@ class ConeFamily:
 
 
 class Bubble:
-    """Inward sphere for sampling: centre c (3,), radius r."""
+    """Inward sphere for sampling: centre c (3,), radius r; a spotlight bubble samples only
+    the directions of its beam: ``axis`` (3,) unit (minus the spotlight's aim) and ``cosmax``
+    the cosine of the beam's half-angle (-1: every direction)."""
 
-    def __init__(self, c, r: float):
+    def __init__(self, c, r: float, axis=None, cosmax: float = -1.0):
         self.c = np.asarray(c, float)
         self.r = float(r)
+        self.axis = np.array([0.0, 0.0, 1.0]) if axis is None else np.asarray(axis, float)
+        self.cosmax = max(-1.0, min(float(cosmax), 1.0 - 1e-12))
+        self.omega = 2 * np.pi * (1 - self.cosmax)
 
     def sample(self, x: np.ndarray, u1, u2):
-        """Directions uniform over the sphere from inside x (n, 3); nothing from outside."""
-        z = 1 - 2 * u1
-        sz = np.sqrt(np.maximum(0.0, 1 - z * z))
-        phi = 2 * np.pi * u2
-        wi = np.column_stack([sz * np.cos(phi), sz * np.sin(phi), z])
+        """Directions uniform in the beam (or the sphere) from inside x (n, 3); nothing from
+        outside."""
+        n = len(x)
+        wi = uniform_cone(np.broadcast_to(self.axis, (n, 3)).copy(), np.full(n, self.cosmax),
+                          u1, u2)
         f = x - self.c
         b = dot(f, wi)
         cc = dot(f, f) - self.r * self.r
@@ -128,10 +133,10 @@ class Bubble:
         t = -b + np.sqrt(np.maximum(b * b - cc, 0.0))  # the far root: the one ahead
         y = x + t[:, None] * wi
         ny = (self.c - y) / self.r
-        pdf = np.where(inside & (t > 0), 1 / (4 * np.pi), 0.0)
+        pdf = np.where(inside & (t > 0), 1 / self.omega, 0.0)
         return wi, t, pdf, y, ny
 
     def pdf(self, x, wi, dist, ny) -> np.ndarray:
-        """Solid-angle pdf (n,): 1 / 4 pi from inside, 0 outside."""
+        """Solid-angle pdf (n,): 1 / (beam solid angle) from inside, 0 outside or off it."""
         inside = ((x - self.c) ** 2).sum(axis=1) < self.r * self.r
-        return np.where(inside, 1 / (4 * np.pi), 0.0)
+        return np.where(inside & (wi @ self.axis >= self.cosmax), 1 / self.omega, 0.0)
