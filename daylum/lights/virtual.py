@@ -1,7 +1,7 @@
 """Virtual sources: the sun seen in planar mirrors and through prisms (Radiance's virtual
 light sources).
 
-A planar mirror polygon and a distant light source (the sun) make a virtual distant source
+A planar mirror (polygon or ring) and a distant light source (the sun) make a virtual distant source
 whose direction is the sun's reflected in the mirror plane. Points on the sun's side of the
 mirror sample it like the sun itself; the shadow ray must reach that mirror and, from the
 mirror, the sun. This is how a light shelf (mirror, often with an alternate material that all
@@ -116,7 +116,7 @@ def find_virtual_suns(geom, mats, distant) -> list[VirtualSun]:
     prisms = getattr(mats, "prisms", {})
     for gs, m in zip(geom.surfaces, mats.surf_mat):
         k = mats.kind[m]
-        if k == kinds.MIRROR and gs.kind == "polygon":
+        if k == kinds.MIRROR and gs.kind in ("polygon", "ring"):
             n = np.asarray(gs.normal, float)
             for s in distant.light_idx:
                 d = distant.dirs[s]
@@ -137,7 +137,7 @@ _LOCAL_KINDS = (kinds.LIGHT, kinds.SPOT, kinds.ILLUM)
 
 
 class VirtualLocal:
-    """A local light source (light, spotlight, illum) seen in one planar mirror polygon.
+    """A local light source (light, spotlight, illum) seen in one planar mirror (polygon, ring).
 
     surf, mat : the mirror; src : index into the LightTable's local sources; normal, point :
     the mirror plane; key : the path-state tag (the mirror's surface index). Points in front
@@ -185,7 +185,7 @@ def find_virtual_locals(geom, mats, local) -> list[VirtualLocal]:
         return []
     out = []
     for gs, m in zip(geom.surfaces, mats.surf_mat):
-        if mats.kind[m] != kinds.MIRROR or gs.kind != "polygon":
+        if mats.kind[m] != kinds.MIRROR or gs.kind not in ("polygon", "ring"):
             continue
         n = np.asarray(gs.normal, float)
         p0 = _centre(gs)

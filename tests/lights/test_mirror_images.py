@@ -24,19 +24,19 @@ void mirror mir
 0
 0
 3 .8 .8 .8
-mir polygon floor
-0
-0
-12 -3 -3 0  3 -3 0  3 3 0  -3 3 0
+{floor}
 """
+FLOORS = {"polygon": "mir polygon floor\n0\n0\n12 -3 -3 0  3 -3 0  3 3 0  -3 3 0",
+          "ring": "mir ring floor\n0\n0\n8 0 0 0  0 0 1  0 3"}
 
 
 @pytest.mark.radiance
-def test_sphere_light_seen_in_a_mirror_floor(tmp_path, radiance):
+@pytest.mark.parametrize("shape", ["polygon", "ring"])
+def test_sphere_light_seen_in_a_mirror_floor(tmp_path, radiance, shape):
     """A sphere light (radiance L, radius r) 1 m above a 0.8 mirror: a downward sensor sees
     only its image at (0, 0, -1): E = 0.8 L pi (r/d)^2 cos, d the distance to the image;
     rtrace -ab 0 agrees, and paths that reach the bulb by the mirror add nothing more."""
-    p = write_scene(tmp_path, BULB_OVER_MIRROR)
+    p = write_scene(tmp_path, BULB_OVER_MIRROR.format(floor=FLOORS[shape]))
     pts = np.array([[0.3, 0, 0.5, 0, 0, -1], [1, 0.5, 0.3, 0, 0, -1],
                     [-0.5, 0.2, 0.6, -0.6, 0, -0.8]])
     L, r = 1000 * 179, 0.05
