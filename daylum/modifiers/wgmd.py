@@ -129,6 +129,33 @@ def _component(mats, chain, surf, P, D, Ng, n0, T, memo):
     return out
 
 
+def _expressions(mats, fm, evals, surf, P, D, Ng, pn, T, vector=False):
+    """Values (each (k,)) of expressions at the hits, in the material's coordinates inside
+    the instance frame of instanced surfaces (as Radiance's object transform); with
+    ``vector`` the three values as a world direction (k, 3)."""
+    from daylum.modifiers import frames
+    from daylum.modifiers.base import vector_to_world
+
+    k = len(D)
+    groups = frames.split(mats, surf) if surf is not None and mats is not None else []
+    if not groups:
+        vals = fm.values(evals, fm.env(P, D, Ng, pn, T), k)
+        return vector_to_world(np.column_stack(vals), fm.xf) if vector else vals
+    out = np.zeros((k, len(evals)))
+    top = np.ones(k, bool)
+    for lanes, fr in groups:
+        top[lanes] = False
+        Pl, Dl, Nl, Tl = frames.to_local(fr, P[lanes], D[lanes], Ng[lanes], T[lanes])
+        pl = pn[lanes] @ fr[1][:3, :3].T * fr[2]
+        v = np.column_stack(fm.values(evals, fm.env(Pl, Dl, Nl, pl, Tl), len(lanes)))
+        out[lanes] = frames.to_world(fr, vector_to_world(v, fm.xf)) if vector else v
+    j = np.flatnonzero(top)
+    if len(j):
+        v = np.column_stack(fm.values(evals, fm.env(P[j], D[j], Ng[j], pn[j], T[j]), len(j)))
+        out[j] = vector_to_world(v, fm.xf) if vector else v
+    return out if vector else [out[:, c].copy() for c in range(len(evals))]
+
+
 def _aniso_frame(n, ulocal, au, av):
     """(u, v, au, av) of a lobe at normal n (k, 3) with orientation ulocal (k, 3, world)."""
     v = np.cross(n, ulocal)
@@ -148,8 +175,6 @@ class WGMDLobes:
     delta), 3 specular transmission (smooth: straight through)."""
 
     def __init__(self, mats, fms, mm, P, D, Ng, T, surf):
-        from daylum.modifiers.base import vector_to_world
-
         k = len(D)
         self.wo = -D
         front = dot(D, Ng) < 0
@@ -171,7 +196,7 @@ class WGMDLobes:
         for mid in np.unique(mm):
             sel = np.flatnonzero(mm == mid)
             self._fill(mats, fms[mid], sel, P[sel], D[sel], Ng[sel], n0[sel], T[sel],
-                       None if surf is None else surf[sel], front[sel], vector_to_world)
+                       None if surf is None else surf[sel], front[sel])
         self.rpure = np.all(self.rs == 0, axis=1) | (self.rav <= FTINY)
         self.tpure = np.all(self.ts == 0, axis=1) | (self.tav <= FTINY)
         self.straight = np.all(self.tdir == D, axis=1)
@@ -181,19 +206,16 @@ class WGMDLobes:
         self.alive = tot > 1e-9
         self.prob = w / np.where(tot > 0, tot, 1.0)[:, None]
 
-    def _fill(self, mats, fm, sel, P, D, Ng, n0, T, surf, front, to_world):
-        k = len(sel)
+    def _fill(self, mats, fm, sel, P, D, Ng, n0, T, surf, front):
         memo: dict = {}
         # diffuse reflection: the main modifier's colour and normal
         col, n, _ = _component(mats, fm.own, surf, P, D, Ng, n0, T, memo)
         self.cd[sel] = np.where(front[:, None], fm.fdif, fm.bdif) * col
         self.n[sel] = n
-        loc = fm.env(P, D, Ng, n, T)
-        ul = np.column_stack(fm.values(fm.uexpr, loc, k))
-        ul = to_world(ul, fm.xf)
+        ul = _expressions(mats, fm, fm.uexpr, surf, P, D, Ng, n, T, vector=True)
         # specular transmission
         ct, nt, tex = _component(mats, fm.chains[1], surf, P, D, Ng, n0, T, memo)
-        ts, tu, tv = fm.values(fm.ts, fm.env(P, D, Ng, nt, T), k)
+        ts, tu, tv = _expressions(mats, fm, fm.ts, surf, P, D, Ng, nt, T)
         tv = np.where(tu > FTINY, tv, 0.0)
         ts = np.where(ts > FTINY, ts, 0.0)
         self.ts[sel] = ct * ts[:, None]
@@ -212,7 +234,7 @@ class WGMDLobes:
             self.ntd[sel] = ndt
         # specular reflection
         cr, nr, _ = _component(mats, fm.chains[0], surf, P, D, Ng, n0, T, memo)
-        rs, ru, rv = fm.values(fm.rs, fm.env(P, D, Ng, nr, T), k)
+        rs, ru, rv = _expressions(mats, fm, fm.rs, surf, P, D, Ng, nr, T)
         rv = np.where(ru > FTINY, rv, 0.0)
         rs = np.where(rs > FTINY, rs, 0.0)
         rs3 = cr * rs[:, None]

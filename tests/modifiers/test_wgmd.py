@@ -175,3 +175,34 @@ void plastic m 0 0 5 .5 .5 .5 0 0""" + FLOOR
     got, err = daylum_radiance(tmp_path, "s.rad", rays, samples=4)
     assert np.all(close(got, ref, err, rel=0.01)), (got, ref)
     assert ref[0, 2] > 1.1 * ref[0, 0]          # the spectral tilt of the data is seen
+
+
+def test_expressions_in_instance_coordinates(tmp_path, radiance):
+    """Inside a rotated, scaled instance the expressions (roughness, orientation) and the
+    modifiers run in the instance's coordinates: the same numbers as the scene flattened by
+    real xform (which appends the transform to the material's own), and rtrace on that.
+    (rtrace on the octree instance differs from its own flattened scene by up to 1 %.)"""
+    sub = """void colorfunc cf 4 '.5+.4*sin(3*Px)' .6 .5 .
+0 0
+cf WGMDfunc m 13 void .05 'rough(.06)' .15 void 0 0 0 void 'cos(ang)' 'sin(ang)' 0 w.cal
+0 9 .5 .4 .3 .2 .2 .2 0 0 0
+m polygon fl 0 0 12 0 0 0  3 0 0  3 2 0  0 2 0
+"""
+    xf = "-rz 30 -s 1.5 -t 1 0.5 0"
+    write(tmp_path, {"sub.rad": sub,
+                     "w.cal": "ang = atan2(Py - 1, Px - 1.5);\nrough(x) = x * (1 + .5 * Px);\n"})
+    flat = radiance("xform", *xf.split(), "sub.rad", cwd=tmp_path)
+    n = 1 + len(xf.split())
+    write(tmp_path, {"d.rad": SUN + f"void instance in {n} sub.rad {xf} 0 0\n",
+                     "f.rad": SUN + flat})
+    rays = []
+    for x, y, dx, dy in [(1.5, 1.5, .3, .2), (2.2, 2.0, .32, .18), (3.0, 3.2, .25, .25),
+                         (1.2, 3.0, .35, .2), (2.6, 4.0, .3, .15)]:
+        d = np.array([dx, dy, -1.]) / np.linalg.norm([dx, dy, -1.])
+        rays.append(np.concatenate([np.array([x, y, 0]) - 2 * d, d]))
+    rays = np.array(rays)
+    ref = rtrace(radiance, tmp_path, "f.rad", rays)
+    got, err = daylum_radiance(tmp_path, "d.rad", rays, samples=16)
+    flat_got, _ = daylum_radiance(tmp_path, "f.rad", rays, samples=16)
+    assert np.allclose(got, flat_got, rtol=1e-6), (got, flat_got)
+    assert np.all(close(got, ref, err, rel=0.01)), (got, ref)
