@@ -52,6 +52,10 @@ class VirtualSun:
         self.key = gs.index + k * nsurf
         self.prism = prism
         self.frame = frame
+        #: every surface (and its key) this virtual sun stands for: coplanar surfaces of one
+        #: material with the same virtual direction are merged (one shadow-ray cast each)
+        self.surfs = np.array([self.surf])
+        self.keys = np.array([self.key])
 
     def usable(self, x: np.ndarray) -> np.ndarray:
         """(n,) bool: points x on the lit side of the plane (a mirror's back is black)."""
@@ -107,6 +111,26 @@ def prism_virtuals(gs, m, prism, s, sdir, nsurf, frame) -> list[VirtualSun]:
     return out
 
 
+def _merged(vs: list) -> list:
+    """Merge virtual sources that differ only by their (coplanar) surface.
+
+    Same material, light source, redirection, side, direction and plane (and function frame):
+    one virtual source whose shadow rays may reach any of the surfaces (``surfs``)."""
+    out: dict = {}
+    for v in vs:
+        plane = np.round(np.r_[v.normal, v.normal @ v.point], 9)
+        extra = (v.sun, v.k, v.side, *np.round(v.dir, 9), id(v.frame)) \
+            if isinstance(v, VirtualSun) else (v.src,)
+        key = (type(v).__name__, v.mat, *extra, *plane)
+        if key in out:
+            m = out[key]
+            m.surfs = np.r_[m.surfs, v.surfs]
+            m.keys = np.r_[m.keys, v.keys]
+        else:
+            out[key] = v
+    return list(out.values())
+
+
 def find_virtual_suns(geom, mats, distant) -> list[VirtualSun]:
     """Virtual suns for every planar mirror or prism and distant light source of a scene."""
     if distant is None or len(distant.light_idx) == 0:
@@ -127,7 +151,7 @@ def find_virtual_suns(geom, mats, distant) -> list[VirtualSun]:
             for s in distant.light_idx:
                 out += prism_virtuals(gs, int(m), prisms[int(m)], int(s), distant.dirs[s],
                                       nsurf, frame)
-    return out
+    return _merged(out)
 
 
 #: at most this many (mirror, local source) pairs get virtual sources (else none: scattered
@@ -152,6 +176,8 @@ class VirtualLocal:
         self.normal = np.asarray(gs.normal, float)
         self.point = _centre(gs)
         self.key = gs.index
+        self.surfs = np.array([self.surf])
+        self.keys = np.array([self.key])
 
     def usable(self, x: np.ndarray) -> np.ndarray:
         """(n,) bool: points x in front of the mirror."""
@@ -195,6 +221,5 @@ def find_virtual_locals(geom, mats, local) -> list[VirtualLocal]:
             pts, r = _source_extent(src)
             if np.max((pts - p0) @ n) + r > 0:
                 out.append(VirtualLocal(gs, int(m), i))
-                if len(out) > MAX_VIRTUAL_LOCAL:
-                    return []
-    return out
+    out = _merged(out)
+    return out if len(out) <= MAX_VIRTUAL_LOCAL else []

@@ -50,7 +50,7 @@ def distant_hits(ctx, S: dict, out: np.ndarray) -> None:
         # by its virtual source
         vm = S["vm"]
         for v in ctx.lights.virtual:
-            w = np.where(light & delta & (vm == v.key) & (src == v.sun), 0.0, w)
+            w = np.where(light & delta & np.isin(vm, v.keys) & (src == v.sun), 0.0, w)
     glow = has & (kind == kinds.GLOW)
     if np.any(glow):
         visible = (maxrad >= 0) | prim
@@ -121,7 +121,7 @@ def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
         w[i] = np.where(k[i] == kinds.SPOT, 0.0, w[i])
     # a source seen in one mirror after a diffuse event is counted by its virtual source
     for v in getattr(lights, "virtual_local", ()):
-        w = np.where(S["delta"] & (S["vm"] == v.key) & (src == v.src), 0.0, w)
+        w = np.where(S["delta"] & np.isin(S["vm"], v.keys) & (src == v.src), 0.0, w)
     w = np.where(count, w, 0.0)
     sel = np.flatnonzero(w > 0)
     if len(sel) == 0:

@@ -158,7 +158,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
             continue
         lanes, wi, fc = lanes[keep], wi[keep], fc[keep]
         org = offset_origins(P[lanes], Ng[lanes], eps[lanes], wi)
-        T1, Pm, Nm, ok = reach(ctx.geom, mats, org, wi, v.surf)
+        T1, Pm, Nm, ok = reach(ctx.geom, mats, org, wi, v.surfs)
         if not np.any(ok):
             continue
         lanes, wi, fc, T1, Pm, Nm = lanes[ok], wi[ok], fc[ok], T1[ok], Pm[ok], Nm[ok]

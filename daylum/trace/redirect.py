@@ -55,7 +55,7 @@ def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, dims):
     covered = np.zeros(len(i), bool)
     for v in ctx.lights.virtual:
         if v.prism is not None:
-            at = single & (key == v.key)
+            at = single & np.isin(key, v.keys)
             if np.any(at):
                 covered[at] |= v.usable(S["prev"][i[at]])
     newS["vm"][i] = np.where(single & covered, key, -2)

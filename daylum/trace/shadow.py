@@ -144,7 +144,8 @@ def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
 
 
 def reach(geom, mats, org, D, target):
-    """Follow rays org, D (n, 3) through see-through surfaces to the surface ``target``.
+    """Follow rays org, D (n, 3) through see-through surfaces to the surface ``target``
+    (an index, or an array of indices: any of them).
 
     Returns (T (n, 3) transmittance on the way, P (n, 3) point reached, N (n, 3) its normal,
     ok (n,) bool: the first opaque surface met is the target).
@@ -160,7 +161,7 @@ def reach(geom, mats, org, D, target):
         if len(live) == 0:
             break
         h = geom.intersect(o[live], D[live])
-        at = h.hit & (h.surf == target)
+        at = h.hit & np.isin(h.surf, target)
         ok[live[at]] = True
         P[live[at]] = h.P[at]
         N[live[at]] = h.N[at]

@@ -59,7 +59,7 @@ def virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out) -> None:
             continue
         lanes, wr, wi, dist, pdf, Le, fc = (a[ok] for a in (lanes, wr, wi, dist, pdf, Le, fc))
         org = offset_origins(P[lanes], Ng[lanes], eps[lanes], wi)
-        T1, Pm, Nm, hit = reach(geom, mats, org, wi, v.surf)
+        T1, Pm, Nm, hit = reach(geom, mats, org, wi, v.surfs)
         if not np.any(hit):
             continue
         lanes, wr, wi, dist, pdf, Le, fc, T1, Pm, Nm = (
