@@ -269,3 +269,25 @@ def test_prism_argument_errors_name_file_and_line(tmp_path):
             daylum.trace.irradiance(daylum.scene.load(p), np.array([[0.2, 0.2, -1, 0, 0, 1]]),
                                     samples=4, workers=1)
         assert word in str(ei.value) and "bad.rad:1" in str(ei.value)
+
+
+def test_coplanar_strips_make_one_virtual_source(tmp_path):
+    """A shelf cut into 20 coplanar mirror strips (or prism strips) is one virtual sun (one
+    shadow-ray cast per vertex, not 20) and lights the roof as the whole shelf does."""
+    import daylum.scene
+    from daylum.trace.integrator import Context
+
+    (tmp_path / "redirect.cal").write_text(MIRROR_CAL)
+    pts = [[0, -0.3, 2.5, 0, 0, -1], [0, -1.2, 2.0, 0, 0, -1], [0.7, -0.5, 2.2, 0, 0, -1]]
+    for mat in ("void mirror shelf_mat\n0\n0\n3 .9 .9 .9\n",
+                "void prism1 shelf_mat\n5 coef dx dy dz redirect.cal\n0\n1 .9\n"):
+        one = write_scene(tmp_path, SHELF.format(shelf=mat), "one.rad")
+        strips = "".join(
+            f"shelf_mat polygon s{k}\n0\n0\n12 {-2 + k * .2:g} -2 1.5  {-1.8 + k * .2:g} -2 1.5"
+            f"  {-1.8 + k * .2:g} 2 1.5  {-2 + k * .2:g} 2 1.5\n" for k in range(20))
+        text = SHELF.format(shelf=mat).split("shelf_mat polygon shelf")[0] + strips
+        many = write_scene(tmp_path, text, "many.rad")
+        assert len(Context(daylum.scene.load(many)).lights.virtual) == 1
+        a, _ = daylum_lux(one, pts, samples=64, direct_only=True)
+        b, _ = daylum_lux(many, pts, samples=64, direct_only=True)
+        assert np.all(a > 100) and np.allclose(a, b, rtol=1e-3)
