@@ -96,9 +96,11 @@ def run_measured(cmd, stdin_path=None, env=None, cwd=None):
     return out, time.perf_counter() - t0, peak[0]
 
 
-def daylum_run(scene, pts_file, samples, seed=1, tsv=False):
+def daylum_run(scene, pts_file, samples, seed=1, tsv=False, cache=None):
     cmd = [sys.executable, "-m", "daylum", "grid", str(scene), "--points", str(pts_file),
            "--samples", str(samples), "--target-error", "0", "--seed", str(seed), "-q"]
+    if cache:
+        cmd += ["--cache", cache]
     if tsv:
         cmd += ["--format", "tsv"]
     out, sec, mem = run_measured(cmd)
@@ -161,7 +163,9 @@ def bench_case(name, scene, pts, daylum_samples, ref_samples, rt_settings, check
         z = np.load(cache)
         ref, ref_err, ref_t = z["lux"], z["err"], float(z["seconds"])
     else:
-        ref, ref_err, ref_t, _ = daylum_run(scene, pts_file, ref_samples, seed=12345, tsv=True)
+        # full paths: the reference must not share the cache's interpolation
+        ref, ref_err, ref_t, _ = daylum_run(scene, pts_file, ref_samples, seed=12345, tsv=True,
+                                            cache="off")
         np.savez(cache, lux=ref, err=ref_err, seconds=ref_t)
     print(f"reference: daylum --samples {ref_samples} ({ref_t:.0f} s), "
           f"mean {ref.mean():.1f} lux, its rms rel. std. error "
@@ -181,11 +185,16 @@ def bench_case(name, scene, pts, daylum_samples, ref_samples, rt_settings, check
               f" mean ratio rtrace/reference - 1 = {100 * bias:+.2f} %", flush=True)
     curve = []
     for s in daylum_samples:
-        lux, _, sec, mem = daylum_run(scene, pts_file, s, seed=1)
+        # an int: daylum's defaults (the curve rtrace is compared with); (n, "off"): the same
+        # without the irradiance cache, shown for information
+        s, mode = (s, None) if isinstance(s, int) else s
+        lux, _, sec, mem = daylum_run(scene, pts_file, s, seed=1, cache=mode)
         err, _ = rms_error(lux, ref, ref_err)
-        curve.append((sec, err))
-        rows.append(("daylum", f"--samples {s}", sec, err, mem))
-        print(f"  daylum --samples {s:<5d} {sec:7.1f} s  rms err {100 * err:6.2f} %  "
+        label = f"--samples {s}" + (f" --cache {mode}" if mode else "")
+        if mode is None:
+            curve.append((sec, err))
+        rows.append(("daylum", label, sec, err, mem))
+        print(f"  daylum {label:<26s} {sec:7.1f} s  rms err {100 * err:6.2f} %  "
               f"{mem:6.0f} MB", flush=True)
     for label, opts in rt_settings:
         lux, sec, mem = rtrace_run(octree, pts_file, opts, case)
@@ -228,8 +237,11 @@ def plot(results, path) -> None:
     results = [r for r in results if any(x[0] == "daylum" for x in r[2])]
     fig, axes = plt.subplots(1, len(results), figsize=(5 * len(results), 4), squeeze=False)
     for ax, (name, n, rows) in zip(axes[0], results):
-        d = [(r[2], 100 * r[3]) for r in rows if r[0] == "daylum"]
+        d = [(r[2], 100 * r[3]) for r in rows if r[0] == "daylum" and "--cache" not in r[1]]
         ax.plot(*zip(*d), "o-", label="daylum (samples per sensor)")
+        off = [(r[2], 100 * r[3]) for r in rows if r[0] == "daylum" and "--cache" in r[1]]
+        if off:
+            ax.plot(*zip(*off), "^--", label="daylum --cache off")
         for r in rows:
             if r[0] == "daylum":
                 ax.annotate(r[1].split()[-1], (r[2], 100 * r[3]), fontsize=7)
@@ -261,7 +273,8 @@ def parse_log(text):
                 m.group(1), m.group(1))
             head, rows = (name, int(m.group(3))), []
             continue
-        m = re.match(r"\s+daylum (--samples \d+)\s+([\d.]+) s\s+rms err\s+([\d.]+) %\s+"
+        m = re.match(r"\s+daylum (--samples \d+(?: --cache \w+)?)\s+([\d.]+) s\s+rms err\s+"
+                     r"([\d.]+) %\s+"
                      r"([\d.]+) MB", ln)
         if m:
             rows.append(("daylum", m.group(1), float(m.group(2)), float(m.group(3)) / 100,
@@ -276,7 +289,7 @@ def parse_log(text):
         results.append((head[0], head[1], rows))
     out = []
     for name, n, rs in results:
-        curve = [(r[2], r[3]) for r in rs if r[0] == "daylum"]
+        curve = [(r[2], r[3]) for r in rs if r[0] == "daylum" and "--cache" not in r[1]]
         fixed = []
         for r in rs:
             if r[0] == "rtrace" and curve:
@@ -313,8 +326,8 @@ def main(argv=None) -> int:
         "office1k": ("daylit office", office, grid_points((0, 0), (4, 6), 0.8, 1000),
                      [64, 128, 256, 512], 2048, RTRACE_SETTINGS[:4], True),
         "office10k": ("daylit office", office, grid_points((0, 0), (4, 6), 0.8, 10000),
-                      [16, 32, 64, 128], 512, [RTRACE_SETTINGS[1], RTRACE_SETTINGS[3]],
-                      False),
+                      [16, 32, 64, 128, (32, "off"), (128, "off")], 512,
+                      [RTRACE_SETTINGS[1], RTRACE_SETTINGS[3]], False),
         "electric1k": ("electric-lit office", electric, grid_points((0, 0), (6, 8), 0.8, 1000),
                        [32, 64, 128, 256], 2048, RTRACE_SETTINGS[:4], True),
     }

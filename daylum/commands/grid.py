@@ -26,6 +26,13 @@ error is below 1 % (or --time-limit / 16x --samples is reached); --target-error 
 --samples paths. A summary line (mean/min/max lux, uniformity, estimated error, time) goes to
 standard error.
 
+Dense grids (--cache auto: 2,000 sensors or more) share the interreflected light through an
+irradiance cache, as Radiance's ambient cache does: a sensor's paths end at the first plain
+diffuse surface they meet, where the direct light is sampled and the rest is interpolated
+from records traced with full paths. The records' noise is part of each sensor's error; the
+interpolation (--cache-accuracy, like rtrace -aa) is an approximation. --cache off traces
+every path in full. See docs/grid.md.
+
 examples:
   daylum grid office.rad --points office.pts > office.lux
   daylum grid office.rad sky.rad --points grid.pts --format tsv -o grid.tsv
@@ -65,6 +72,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="run on the dask.distributed cluster of this scheduler (default: "
                         "$DAYLUM_SCHEDULER if set, else this machine; 'local' forces this "
                         "machine); --workers does not apply there")
+    p.add_argument("--cache", choices=("auto", "on", "off"), default=None,
+                   help="irradiance cache for the interreflected light (default auto: on for "
+                        "grids of 2,000 sensors or more)")
+    p.add_argument("--cache-accuracy", "-aa", type=float, default=None, metavar="A",
+                   help="cache interpolation accuracy, like rtrace -aa (default 0.3; smaller: "
+                        "more records, closer to full paths)")
     p.add_argument("--direct-only", action="store_true",
                    help="only light arriving straight from sources and sky (no interreflection)")
     p.add_argument("--allow-exec", action="store_true",
@@ -109,7 +122,8 @@ def run(args) -> int:
         scene = daylum.scene.load(*args.scene, **kw)
     settings = dict(bounces=args.bounces, samples=args.samples, target_error=args.target_error,
                     time_limit=args.time_limit, seed=args.seed, workers=args.workers,
-                    direct_only=args.direct_only or None)
+                    direct_only=args.direct_only or None, cache=args.cache,
+                    cache_accuracy=args.cache_accuracy)
     settings = {k: v for k, v in settings.items() if v is not None}
     if settings.get("workers") is None and len(sensors) < 64:
         settings["workers"] = 1  # not worth starting processes
@@ -165,7 +179,10 @@ def _metadata(args, res) -> dict:
         "quantity": "illuminance",
         "settings": f"--bounces {st['bounces']} --samples {st['samples']} --seed {st['seed']}"
                     + (f" --target-error {st['target_error']}" if st["target_error"] else "")
-                    + (" --direct-only" if st["direct_only"] else ""),
+                    + (" --direct-only" if st["direct_only"] else "")
+                    + (f" --cache on --cache-accuracy {st['cache_accuracy']:g}"
+                       f" ({st['cache_records']} records)" if st.get("cache_records") else
+                       " --cache off"),
         "date": datetime.datetime.now().isoformat(timespec="seconds"),
         "software": f"daylum {__version__}",
     }

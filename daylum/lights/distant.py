@@ -198,6 +198,119 @@ class Portals:
         v = y - x
         return v / np.maximum(np.linalg.norm(v, axis=1), 1e-300)[:, None]
 
+    # ------------------------------------------------ projected-solid-angle sampling
+    #: portals with up to this many triangles are split in four for the projected sampling
+    REFINE_BELOW = 8
+    #: least density of a triangle corner, relative to the brightest corner seen from x
+    FLOOR = 0.05
+
+    def _fine(self):
+        if getattr(self, "_ft", None) is None:
+            t = self.tris
+            if len(t) <= self.REFINE_BELOW:
+                a, b, c = t[:, 0], t[:, 1], t[:, 2]
+                ab, bc, ca = (a + b) / 2, (b + c) / 2, (c + a) / 2
+                t = np.concatenate([np.stack(q, axis=1) for q in
+                                    ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
+            e1, e2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+            cr = np.cross(e1, e2)
+            ar = 0.5 * np.linalg.norm(cr, axis=1)
+            self._ft = (t, e1, e2, cr / np.maximum(2 * ar, 1e-300)[:, None], ar)
+        return self._ft
+
+    def _corners(self, x, n):
+        """Per point and fine triangle: bilinear density corners (m, K, 4) over the square of
+        Arvo's uniform spherical-triangle map, the triangles' solid angles (m, K) and their
+        selection probabilities (m, K)."""
+        from daylum.lights.spherical import solid_angle
+
+        t = self._fine()[0]
+        v = t[None, :, :, :] - x[:, None, None, :]  # (m, K, 3 vertices, 3)
+        v = v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-300)
+        f = np.abs(np.einsum("mkvj,mj->mkv", v, n))
+        f = np.maximum(f, self.FLOOR * f.max(axis=(1, 2), keepdims=True))
+        f = np.where(np.isfinite(f) & (f > 0), f, 1.0)
+        # Arvo's square (u1, u2): (0, 0) and (1, 0) -> vertex 1, (0, 1) -> 0, (1, 1) -> 2
+        sq = np.stack([f[..., 1], f[..., 1], f[..., 0], f[..., 2]], axis=-1)
+        om = np.column_stack([solid_angle(x, tri) for tri in t])
+        w = om * sq.mean(axis=-1)
+        return sq, om, w / np.maximum(w.sum(axis=1, keepdims=True), 1e-300)
+
+    def sample_proj(self, x, n, ua, ub):
+        """Directions (m, 3) from points x with normals n towards the portals with density
+        about proportional to |cos| at x (projected solid angle): a bilinear fit of the
+        cosine over the square of Arvo's uniform spherical-triangle map, per triangle."""
+        from daylum.lights.spherical import sample_triangle
+
+        t = self._fine()[0]
+        sq, _, pk = self._corners(x, n)
+        c = np.cumsum(pk, axis=1)
+        k = np.minimum((ua[:, None] >= c).sum(axis=1), len(t) - 1)
+        m = np.arange(len(x))
+        lo = np.where(k > 0, c[m, np.maximum(k - 1, 0)], 0.0)
+        u0 = np.clip((ua - lo) / np.maximum(c[m, k] - lo, 1e-300), 0.0, 1.0 - 1e-12)
+        a, b, cc, d = (sq[m, k, i] for i in range(4))
+        u1 = _linear(u0, a + cc, b + d)
+        u2 = _linear(np.clip(ub, 0.0, 1.0 - 1e-12), (1 - u1) * a + u1 * b,
+                     (1 - u1) * cc + u1 * d)
+        out = np.empty((len(x), 3))
+        for j in np.unique(k):
+            sel = k == j
+            out[sel] = sample_triangle(x[sel], t[j], u1[sel], u2[sel])
+        return out
+
+    def pdf_proj(self, x, n, D) -> np.ndarray:
+        """Solid-angle density (m,) of direction D from x (normal n) under sample_proj."""
+
+        t, e1, e2, _, _ = self._fine()
+        sq, om, pk = self._corners(x, n)
+        pdf = np.zeros(len(x))
+        for k in range(len(t)):
+            p = np.cross(D, e2[k])
+            det = p @ e1[k]
+            ok = np.abs(det) > 1e-14
+            inv = 1.0 / np.where(ok, det, 1.0)
+            tv = x - t[k, 0]
+            b1 = np.einsum("ij,ij->i", tv, p) * inv
+            q = np.cross(tv, e1[k])
+            b2 = np.einsum("ij,ij->i", q, D) * inv
+            dist = (q @ e2[k]) * inv
+            hit = ok & (b1 >= 0) & (b2 >= 0) & (b1 + b2 <= 1) & (dist > 0)
+            if not np.any(hit):
+                continue
+            h = np.flatnonzero(hit)
+            xh, d = x[h], D[h]
+            A, B, C = (_unit_rows(t[k, i] - xh) for i in range(3))
+            # invert Arvo's map: C' where the great circle through B and d meets arc AC
+            cp = _unit_rows(np.cross(np.cross(B, d), np.cross(A, C)))
+            cp = np.where((np.einsum("ij,ij->i", cp, A + C) < 0)[:, None], -cp, cp)
+            den = np.maximum(1 - np.einsum("ij,ij->i", cp, B), 1e-15)
+            u2 = np.clip((1 - np.einsum("ij,ij->i", d, B)) / den, 0.0, 1.0)
+            sub = np.stack([A, B, cp], axis=1)  # solid angle of (A, B, C') seen from origin
+            u1 = np.clip(_omega_unit(sub) / np.maximum(om[h, k], 1e-300), 0.0, 1.0)
+            a, b, c, dd = (sq[h, k, i] for i in range(4))
+            bil = (1 - u1) * (1 - u2) * a + u1 * (1 - u2) * b + (1 - u1) * u2 * c + u1 * u2 * dd
+            g = bil / ((a + b + c + dd) / 4)
+            pdf[h] += pk[h, k] * g / np.maximum(om[h, k], 1e-300)
+        return pdf
+
+    #: share of the projected sampling in ``sample_mixed`` (the rest uniform solid angle)
+    Q_PROJ = 0.75
+
+    def sample_mixed(self, x, n, ua, ub, uc):
+        """Projected-solid-angle sampling mixed with uniform solid angle (Q_PROJ): the first
+        is far better where a window spans many incidence angles, the second keeps weights
+        bounded close to a window (where a bilinear fit cannot follow 1/r^4)."""
+        D = self.sample(x, ua, ub)
+        pr = uc < self.Q_PROJ
+        if np.any(pr):
+            D[pr] = self.sample_proj(x[pr], n[pr], ua[pr], ub[pr])
+        return D
+
+    def pdf_mixed(self, x, n, D) -> np.ndarray:
+        """Solid-angle density (m,) of D under sample_mixed."""
+        return (1 - self.Q_PROJ) * self.pdf(x, D) + self.Q_PROJ * self.pdf_proj(x, n, D)
+
     def pdf(self, x: np.ndarray, D: np.ndarray) -> np.ndarray:
         """Solid-angle pdf (n,) of direction D from x under portal sampling (all portals)."""
         pdf = np.zeros(len(x))
@@ -221,3 +334,24 @@ class Portals:
                     c = np.abs(D[hit] @ self.normal[k])
                     pdf[hit] += t[hit] ** 2 / (self.area * np.maximum(c, 1e-9))
         return pdf
+
+
+def _linear(u, p0, p1):
+    """Samples t in [0, 1] with density proportional to (1 - t) p0 + t p1 (p0, p1 >= 0)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (p0 - np.sqrt((1 - u) * p0 * p0 + u * p1 * p1)) / (p0 - p1)
+    flat = np.abs(p0 - p1) <= 1e-9 * (p0 + p1)
+    return np.clip(np.where(flat, u, t), 0.0, 1.0)
+
+
+def _unit_rows(v):
+    return v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-300)
+
+
+def _omega_unit(tri):
+    """Solid angles (n,) of spherical triangles given by unit vertex rows tri (n, 3, 3)."""
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    num = np.abs(np.einsum("ij,ij->i", a, np.cross(b, c)))
+    den = 1 + np.einsum("ij,ij->i", a, b) + np.einsum("ij,ij->i", a, c) + \
+        np.einsum("ij,ij->i", b, c)
+    return 2 * np.arctan2(num, den)

@@ -25,11 +25,22 @@ CHUNK_LANES = 1 << 16  # paths traced together in one wavefront
 GUIDING = False
 
 
-def _sensor_chunk(ctx, sensors, idx, passes, settings) -> np.ndarray:
-    """Batch sums (len(idx), len(passes), 3) of sensors idx for the given pass numbers."""
+def _sensor_chunk(ctx, sensors, idx, passes, settings):
+    """Batch sums (len(idx), len(passes), 3) of sensors idx for the given pass numbers.
+
+    With a cache stage in ``settings.stage`` (``daylum.trace.cache``): probe points or record
+    radii for rows idx, records' E_rest batch sums, or (gather) the batch sums with the
+    sensors' use of the records: (sums, (sensor, record, lux weight) arrays)."""
     from daylum.trace.integrator import trace_sensors
     from daylum.trace.rng import lane_keys
 
+    stage = settings.stage
+    if stage is not None and stage.kind in ("probe", "radius"):
+        from daylum.trace import cache
+
+        if stage.kind == "probe":
+            return cache.probe(ctx, sensors, idx, settings.seed, stage.probes)
+        return cache.radius(ctx, sensors, idx, settings.seed)
     b = settings.batch
     ns, npass = len(idx), len(passes)
     si = np.repeat(idx, npass * b)
@@ -46,8 +57,29 @@ def _sensor_chunk(ctx, sensors, idx, passes, settings) -> np.ndarray:
 
         w = pilot_guides(ctx, sensors, idx, settings)
         guide = None if w is None else np.repeat(w, npass * b, axis=0)
-    est = trace_sensors(ctx, P, N, keys, settings, qmc=(seq, skey), guide=guide)
-    return est.reshape(ns, npass, b, 3).sum(axis=2)
+    rest = stage is not None and stage.kind == "record"
+    gcache = stage.cache if stage is not None and stage.kind == "gather" else None
+    log = [] if gcache is not None else None
+    est = trace_sensors(ctx, P, N, keys, settings, qmc=(seq, skey), guide=guide,
+                        sensor_nee=not rest, rest_only=rest, cache=gcache, log=log)
+    sums = est.reshape(ns, npass, b, 3).sum(axis=2)
+    if log is None:
+        return sums
+    return sums, _usage(log, idx, npass * b, len(gcache))
+
+
+def _usage(log, idx, lanes_per_sensor, nrec):
+    """The sensors' summed weights on each record: (sensor, record, weight) arrays."""
+    if not log:
+        z = np.zeros(0, np.int64)
+        return z, z, np.zeros(0)
+    lane = np.concatenate([x[0] for x in log])
+    rec = np.concatenate([x[1] for x in log])
+    g = np.concatenate([x[2] for x in log])
+    key = (lane // lanes_per_sensor).astype(np.int64) * nrec + rec
+    u, inv = np.unique(key, return_inverse=True)
+    tot = np.bincount(inv, weights=g)
+    return np.asarray(idx)[u // nrec], u % nrec, tot
 
 
 def _wants_guide(ctx) -> bool:
@@ -134,8 +166,11 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
 
     ``runner(scene, settings, ctx)`` makes the object that runs chunk tasks (default: this
     process or a local pool), e.g. ``daylum.cluster.dask_runner(...)``: it has ``run(sensors,
-    tasks)`` (batch sums per task, in task order) and ``close()``, and may set ``nworkers``.
+    tasks)`` (batch sums per task, in task order), ``close()`` and a ``settings`` attribute
+    (the settings its tasks use), and may set ``nworkers``.
     """
+    from dataclasses import replace
+
     settings = make_settings(**kw)
     sensors = np.array(sensors, dtype=np.float64).reshape(-1, 6)
     norm = np.linalg.norm(sensors[:, 3:6], axis=1)
@@ -146,58 +181,125 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
     sensors[:, 3:6] /= norm[:, None]  # as rtrace: the direction's length does not matter
     n = len(sensors)
     t0 = time.perf_counter()
-    sums = np.zeros((n, 3))
-    sq = np.zeros((n, 3))
-    sq_lux = np.zeros(n)
-    nb = np.zeros(n, int)
-    first = max(2, -(-settings.samples // settings.batch))
-    cap = max(first, settings.max_samples // settings.batch)
     runner = (runner or _Runner)(scene, settings, ctx)
     nworkers = getattr(runner, "nworkers", settings.nworkers)
+    records = 0
     try:
-        active = np.arange(n)
-        npass = first
-        done_pass = 0
-        total_work = n * first
-        work = 0
-        while len(active):
-            passes = np.arange(done_pass, done_pass + npass)
-            tasks = [(c, passes) for c in _chunks(active, npass, settings, nworkers)]
-            results = runner.run(sensors, tasks)
-            for (idx, _), r in zip(tasks, results):
-                m = r / settings.batch  # batch means
-                sums[idx] += m.sum(axis=1)
-                sq[idx] += (m**2).sum(axis=1)
-                sq_lux[idx] += (rgb_to_lux(m) ** 2).sum(axis=1)
-                nb[idx] += npass
-                work += len(idx) * npass
-                if progress is not None:
-                    progress(work, max(total_work, work))
-            done_pass += npass
-            if settings.target_error <= 0:
-                break
-            if settings.time_limit and time.perf_counter() - t0 > settings.time_limit:
-                break
-            mean_lux = rgb_to_lux(sums[active] / nb[active, None])
-            var = np.maximum(sq_lux[active] / nb[active] - mean_lux**2, 0)
-            err = np.sqrt(var / np.maximum(nb[active] - 1, 1))
-            need = (err > settings.target_error * np.abs(mean_lux)) & (nb[active] < cap)
-            active = active[need]
-            npass = min(done_pass, cap - done_pass)
-            if npass <= 0:
-                break
-            total_work = work + len(active) * npass
+        run_settings = settings
+        if use_cache(settings, n):
+            from daylum.trace import cache
+
+            gc_ = cache.build(runner, sensors, settings, nworkers)
+            if gc_ is not None:
+                records = len(gc_)
+                run_settings = replace(settings, stage=cache.Stage("gather", gc_))
+        runner.settings = run_settings
+        acc = _passes(runner, sensors, run_settings, nworkers, progress, t0)
     finally:
         runner.close()
-    mean = sums / nb[:, None]
-    var = np.maximum(sq / nb[:, None] - mean**2, 0.0)
-    stderr = np.sqrt(var / np.maximum(nb - 1, 1)[:, None])
-    lux = rgb_to_lux(mean)
-    lux_mean_b = sq_lux / nb - lux**2
-    lux_err = np.sqrt(np.maximum(lux_mean_b, 0) / np.maximum(nb - 1, 1))
-    return GridResult(rgb=mean, rgb_stderr=stderr, lux=lux, lux_stderr=lux_err,
-                      samples=nb * settings.batch, seconds=time.perf_counter() - t0,
-                      settings=settings.as_dict())
+    info = settings.as_dict()
+    info["cache_records"] = records
+    return GridResult(rgb=acc.mean, rgb_stderr=np.sqrt(acc.var_mean), lux=acc.lux,
+                      lux_stderr=np.sqrt(acc.var_lux_mean), samples=acc.nb * settings.batch,
+                      seconds=time.perf_counter() - t0, settings=info)
+
+
+def use_cache(settings, nsensors: int) -> bool:
+    """Whether a grid of nsensors sensors uses the indirect-irradiance cache."""
+    if settings.direct_only or settings.bounces < 1 or settings.cache == "off":
+        return False
+    if settings.cache == "on":
+        return True
+    from daylum.trace.cache import AUTO_SENSORS
+
+    return nsensors >= AUTO_SENSORS
+
+
+class _Acc:
+    """Batch-mean sums of a set of rows: mean (n, 3), var_mean (n, 3) its variance, lux (n,)
+    and var_lux_mean (n,), nb (n,) batches; with a cache, the record noise is included."""
+
+    def __init__(self, n):
+        self.sums = np.zeros((n, 3))
+        self.sq = np.zeros((n, 3))
+        self.sq_lux = np.zeros(n)
+        self.nb = np.zeros(n, int)
+        self.use = []
+
+    def add(self, idx, r, batch):
+        if isinstance(r, tuple):
+            r, use = r
+            self.use.append(use)
+        m = r / batch  # batch means
+        self.sums[idx] += m.sum(axis=1)
+        self.sq[idx] += (m**2).sum(axis=1)
+        self.sq_lux[idx] += (rgb_to_lux(m) ** 2).sum(axis=1)
+        self.nb[idx] += m.shape[1]
+
+    def finish(self, batch, cache=None):
+        nb = self.nb
+        self.mean = self.sums / nb[:, None]
+        self.var_mean = np.maximum(self.sq / nb[:, None] - self.mean**2, 0.0) / \
+            np.maximum(nb - 1, 1)[:, None]
+        self.lux = rgb_to_lux(self.mean)
+        self.var_lux_mean = np.maximum(self.sq_lux / nb - self.lux**2, 0) / np.maximum(nb - 1, 1)
+        self.var_cache_lux = np.zeros(len(nb))
+        if cache is not None and self.use:
+            s = np.concatenate([u[0] for u in self.use])
+            rec = np.concatenate([u[1] for u in self.use])
+            g = np.concatenate([u[2] for u in self.use])
+            key = s.astype(np.int64) * len(cache) + rec
+            u, inv = np.unique(key, return_inverse=True)
+            G = np.bincount(inv, weights=g)
+            s, rec = u // len(cache), u % len(cache)
+            c = G / (nb[s] * batch)  # the sensor mean's weight on the record
+            n = len(nb)
+            self.var_cache_lux = np.bincount(s, weights=c**2 * cache.var_lux[rec], minlength=n)
+            self.var_lux_mean = self.var_lux_mean + self.var_cache_lux
+            for ch in range(3):
+                self.var_mean[:, ch] += np.bincount(s, weights=c**2 * cache.var[rec, ch],
+                                                    minlength=n)
+        return self
+
+
+def _passes(runner, rows, settings, nworkers, progress=None, t0=None) -> _Acc:
+    """Passes over rows (n, 6) until each reaches settings.target_error (see module doc)."""
+    t0 = time.perf_counter() if t0 is None else t0
+    n = len(rows)
+    acc = _Acc(n)
+    first = max(2, -(-settings.samples // settings.batch))
+    cap = max(first, settings.max_samples // settings.batch)
+    active = np.arange(n)
+    npass = first
+    done_pass = 0
+    total_work = n * first
+    work = 0
+    while len(active):
+        passes = np.arange(done_pass, done_pass + npass)
+        tasks = [(c, passes) for c in _chunks(active, npass, settings, nworkers)]
+        results = runner.run(rows, tasks)
+        for (idx, _), r in zip(tasks, results):
+            acc.add(idx, r, settings.batch)
+            work += len(idx) * npass
+            if progress is not None:
+                progress(work, max(total_work, work))
+        done_pass += npass
+        if settings.target_error <= 0:
+            break
+        if settings.time_limit and time.perf_counter() - t0 > settings.time_limit:
+            break
+        nb = acc.nb[active]
+        mean_lux = rgb_to_lux(acc.sums[active] / nb[:, None])
+        var = np.maximum(acc.sq_lux[active] / nb - mean_lux**2, 0)
+        err = np.sqrt(var / np.maximum(nb - 1, 1))
+        need = (err > settings.target_error * np.abs(mean_lux)) & (nb < cap)
+        active = active[need]
+        npass = min(done_pass, cap - done_pass)
+        if npass <= 0:
+            break
+        total_work = work + len(active) * npass
+    stage = settings.stage
+    return acc.finish(settings.batch, stage.cache if stage is not None else None)
 
 
 def radiance(scene, org, dirs, ctx=None, tmax=None, **kw) -> RadianceResult:

@@ -69,13 +69,17 @@ def _lobes_eval(lob: Lobes):
 
 
 def trace_sensors(ctx: Context, P, N, keys, settings, qmc=None, guide=None,
-                  sensor_nee=True) -> np.ndarray:
+                  sensor_nee=True, rest_only=False, cache=None, log=None) -> np.ndarray:
     """One irradiance estimate (n, 3) W/m^2 per sensor lane (points P, unit normals N (n, 3)).
 
     qmc : optional (seq (n,), skey (n,)) sample number within its sensor and sensor key: the
     first direction and the sensor's light samples then follow a shifted R2 sequence.
     guide : optional (n, guide.NBINS) first-direction guide per lane (``daylum.trace.guide``);
     sensor_nee : False leaves out the light sampled at the sensor itself (pilot paths).
+    rest_only : the first segment does not count sources that next-event estimation samples
+    (the E_rest of a cache record, ``daylum.trace.cache``); cache : an IrradianceCache at
+    which paths end at their first plain diffuse hit, log : list receiving (lane, record,
+    lux weight) arrays of that use.
     """
     from daylum.trace import guide as gd
 
@@ -121,7 +125,17 @@ def trace_sensors(ctx: Context, P, N, keys, settings, qmc=None, guide=None,
         "seg": np.ones(n, int), "key": keys, "primary": np.zeros(n, bool),
         "beta0": np.full(n, np.pi), "vm": np.full(n, -1), "anti": np.full(n, -1),
     }
-    _run(ctx, S, out, settings)
+    if rest_only:  # pdf 0: a sampled source reached by the first ray gets MIS weight 0
+        S["pdf"] = np.zeros(n)
+    if cache is None:
+        _run(ctx, S, out, settings)
+        return out
+    S["gather"] = np.ones(n, bool)
+    ctx.cache, ctx.cache_log = cache, log
+    try:
+        _run(ctx, S, out, settings)
+    finally:
+        ctx.cache = ctx.cache_log = None
     return out
 
 
@@ -365,8 +379,13 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
     keys = S["key"][i]
     lane = S["lane"][i]
     beta = S["beta"][i]
+    done = np.zeros(len(i), bool)
+    if "gather" in S and np.any(S["gather"][i]):
+        done = _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out,
+                       S["gather"][i] & (depth <= bounces), mm)
+        newS["gather"][i] = False  # only a path's first diffuse hit uses the cache
     # next-event estimation (Radiance's direct component); none beyond the bounce limit
-    doit = depth <= bounces
+    doit = (depth <= bounces) & ~done
     if np.any(doit):
         j = np.flatnonzero(doit)
         full = S["primary"][i][j]
@@ -379,8 +398,9 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
                           S["anti"][i[jj]])
             np.add.at(out, lane[jj], beta[jj] * c)
     # continue the path
-    cont = depth < bounces
+    cont = (depth < bounces) & ~done
     if not np.any(cont):
+        keep[i] = False
         return
     base = seg * DIMS
     u0 = _u(keys, base, 3100)
@@ -420,6 +440,53 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
 
 #: throughput (relative to a path's start) below which Russian roulette may end a path
 RR_THRESHOLD = 0.1
+
+
+def _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out, want, mm):
+    """End paths at the irradiance cache (``daylum.trace.cache``) where a record serves.
+
+    At plain diffuse hits the light leaving is rho/pi * (direct light by next-event
+    estimation at full weight + the records' interpolated E_rest). Returns (len(i),) bool:
+    the lanes ended here.
+    """
+    from daylum.trace.cache import LUM as _L
+    from daylum.trace.cache import cacheable
+
+    done = np.zeros(len(i), bool)
+    cand = np.flatnonzero(want & cacheable(ctx.mats, mm))
+    if len(cand) == 0:
+        return done
+    cache = ctx.cache
+    rec, w, ok = cache.weights(H.P[i[cand]], n[cand])
+    j = cand[ok]
+    if len(j) == 0:
+        return done
+    rec, w = rec[ok], w[ok]
+    sub = _NoMIS(lob, j)
+    c = _nee_dims(ctx, H, i[j], Ng[j], keys[j], seg[j], sub, False, S["anti"][i[j]])
+    rho = beta[j] * lob.cd[j] / np.pi
+    Er = cache.value(rec, w)
+    np.add.at(out, lane[j], beta[j] * c + rho * Er)
+    if ctx.cache_log is not None:
+        El = cache.E[rec] @ _L  # (q, K) luminance of the records used
+        num = np.einsum("qc,qkc,c->qk", rho, cache.E[rec], _L)
+        g = np.where(El > 0, w * num / np.where(El > 0, El, 1.0), 0.0)
+        used = w > 0
+        ctx.cache_log.append((np.repeat(lane[j], used.sum(axis=1)), rec[used], g[used]))
+    done[j] = True
+    return done
+
+
+class _NoMIS:
+    """Lobe evaluation with a zero sampling pdf: next-event estimates get full weight."""
+
+    def __init__(self, lob, sel):
+        self.lob = lob
+        self.sel = sel
+
+    def evalf(self, wi, lanes):
+        fc, _ = self.lob.eval(wi, self.sel[lanes])
+        return fc, np.zeros(len(wi))
 
 
 def settings_rr(ctx) -> int:

@@ -61,6 +61,16 @@ def spot_factor(mats, m, dist, flen=None):
     return (dist / (dist + f)) ** 2
 
 
+def _sky_density(lights, x, n, D):
+    """Density (k,) the sky directions D from x (normal n) were drawn with: the sky map
+    mixed with the portals' projected-solid-angle sampling."""
+    q = lights.q_portal
+    p = (1 - q) * lights.sky.pdf(D) if q < 1 else np.zeros(len(D))
+    if lights.portals is not None and q > 0:
+        p = p + q * lights.portals.pdf_mixed(x, n, D)
+    return p
+
+
 def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
     """Direct light at shading points (before the path throughput).
 
@@ -188,7 +198,11 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
         if lights.portals is not None:
             use_p = u0 < lights.q_portal
             if np.any(use_p):
-                wi[use_p] = lights.portals.sample(P[use_p], u2[use_p], u3[use_p])
+                if full:  # sensors and first camera hits: projected-solid-angle portals
+                    wi[use_p] = lights.portals.sample_mixed(
+                        P[use_p], Ng[use_p], u2[use_p], u3[use_p], uniform(keys[use_p], base + 5))
+                else:
+                    wi[use_p] = lights.portals.sample(P[use_p], u2[use_p], u3[use_p])
         src = dist_set.which(wi)
         isglow = np.isin(src, dist_set.glow_idx)
         src = np.where(isglow & (dist_set.maxrad[np.maximum(src, 0)] >= 0), src, -1)
@@ -197,12 +211,15 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
         good = np.any(Le > 0, axis=1)
         if np.any(good):
             lanes, wi, Le = lanes[good], wi[good], Le[good]
+            # MIS weights with the portals' solid-angle density (the one scattered rays
+            # use), the estimate divided by the density the directions were drawn with
             pl = lights.sky_pdf(P[lanes], wi)
+            pa = _sky_density(lights, P[lanes], Ng[lanes], wi) if full else pl
             fc, pb = evalf(wi, lanes)
-            ok = pl > 0
+            ok = (pl > 0) & (pa > 0)
             with np.errstate(divide="ignore", invalid="ignore"):
                 w = mis(pl, pb)
-                c = np.where(ok[:, None], fc * Le * (w / np.where(ok, pl, 1.0))[:, None], 0.0)
+                c = np.where(ok[:, None], fc * Le * (w / np.where(ok, pa, 1.0))[:, None], 0.0)
             keep = np.any(c > 0, axis=1)
             if np.any(keep):
                 reqs.append((lanes[keep], wi[keep], np.full(keep.sum(), np.inf), c[keep],

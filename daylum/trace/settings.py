@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, field, fields, replace
 
 from daylum.errors import UsageError
 
@@ -28,6 +28,11 @@ class Settings:
     direct_only : only light arriving directly from sources and sky (no interreflection).
     batch : paths per sensor per pass; the passes are the batches of the error estimate.
     rr_depth : bounces before Russian roulette starts.
+    cache : "auto", "on" or "off": the indirect-irradiance cache of sensor grids
+        (``daylum.trace.cache``; auto: on for grids of ``CACHE_AUTO_SENSORS`` sensors or more).
+    cache_accuracy : the cache's Radiance-style accuracy (like -aa): a record serves points
+        within this fraction of its mean distance to the surfaces around it.
+    stage : internal, the grid stage a worker task runs (``daylum.trace.cache.Stage``).
     """
 
     bounces: int = 1000
@@ -40,6 +45,9 @@ class Settings:
     direct_only: bool = False
     batch: int = 32
     rr_depth: int = 3
+    cache: str = "auto"
+    cache_accuracy: float = 0.3
+    stage: object = field(default=None, compare=False, repr=False)
 
     def checked(self) -> Settings:
         """These settings after validation; raises UsageError for impossible values."""
@@ -53,6 +61,10 @@ class Settings:
             raise UsageError("--time-limit must be 0 (none) or positive seconds")
         if self.workers < 0:
             raise UsageError("--workers must be 0 (every core) or more")
+        if self.cache not in ("auto", "on", "off"):
+            raise UsageError("--cache is one of auto, on, off")
+        if not 0 < self.cache_accuracy <= 1:
+            raise UsageError("--cache-accuracy is a fraction between 0 and 1 (e.g. 0.3)")
         batch = max(1, min(self.batch, self.samples))
         return replace(self, batch=batch, max_samples=max(self.max_samples, self.samples))
 
@@ -62,12 +74,12 @@ class Settings:
         return self.workers or (os.cpu_count() or 1)
 
     def as_dict(self) -> dict:
-        return asdict(self)
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "stage"}
 
 
 def make_settings(**kw) -> Settings:
     """Settings from keyword arguments (unknown names raise UsageError)."""
-    names = set(Settings.__dataclass_fields__)
+    names = set(Settings.__dataclass_fields__) - {"stage"}
     bad = set(kw) - names
     if bad:
         raise UsageError(f"unknown tracer setting(s): {', '.join(sorted(bad))}")
