@@ -19,6 +19,8 @@ from daylum.scene.model import Modifier, Scene, material_of
 PER_KIND = 20
 #: surfaces a local light source can be (daylum.lights.local.SAMPLEABLE; distant: source)
 SOURCE_SHAPES = frozenset(("polygon", "sphere", "ring", "cylinder", "mesh", "source"))
+#: shapes daylum samples as light sources although real Radiance refuses them as emitters
+DAYLUM_ONLY_SOURCES = frozenset(("cone", "cup", "tube"))
 
 
 def polygons_by_count(scene: Scene):
@@ -185,10 +187,16 @@ def explain(scene: Scene) -> list[str]:
         if mat is None or mat.prim.type not in ("light", "spotlight", "illum") and not (
                 mat.prim.type == "glow" and len(mat.prim.rargs) == 4 and mat.prim.rargs[3] > 0):
             continue
-        out.append(f"{s.prim.file}:{s.prim.line}: {s.prim.type} '{s.prim.id}' ({mat.prim.type}) "
-                   "is not sampled as a light source (only polygon, sphere, ring, cylinder and "
-                   "mesh surfaces are, as in Radiance); it is still seen and lights the scene "
-                   "through interreflection")
+        where = f"{s.prim.file}:{s.prim.line}: {s.prim.type} '{s.prim.id}' ({mat.prim.type})"
+        if s.prim.type in DAYLUM_ONLY_SOURCES:
+            out.append(f"{where} is sampled as a light source by daylum; real Radiance refuses "
+                       "this shape as an emitter ('illegal material')")
+        elif s.prim.type == "bubble" and mat.prim.type != "spotlight":
+            out.append(f"{where} is not sampled as a light source: a bubble surrounds every "
+                       "point that sees it, so scattered rays find it (no noise)")
+        else:
+            out.append(f"{where} is not sampled as a light source; it is still seen and "
+                       "lights the scene through interreflection")
     emit_used = {id(m) for m in scene.modifiers if m.spec.emits and id(m) in used}
     for m in scene.modifiers:
         if m.spec.emits and id(m) not in emit_used:

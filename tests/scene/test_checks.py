@@ -113,9 +113,11 @@ def test_sub_scene_modifier_warnings_hidden_when_every_instance_replaces_them(tm
     assert "plastic 'own' is defined but never used" in text and "modifier void" in text
 
 
-def test_explain_light_on_a_cone_is_not_a_light_source():
+def test_explain_light_on_a_cone_is_daylum_only():
     sc = load_text("void light l 0 0 3 10 10 10\nl cone c 0 0 8 0 0 0 0 0 1 1 0.5\n"
-                   "l sphere s 0 0 4 0 0 0 1\n", "c.rad")
+                   "l sphere s 0 0 4 0 0 0 1\nl bubble b 0 0 4 0 0 0 5\n", "c.rad")
     text = "\n".join(explain(sc))
-    assert "c.rad:2: cone 'c' (light) is not sampled as a light source" in text
+    assert "c.rad:2: cone 'c' (light) is sampled as a light source by daylum; real Radiance " \
+        "refuses" in text
+    assert "c.rad:4: bubble 'b' (light) is not sampled as a light source" in text
     assert "sphere 's'" not in text
