@@ -150,7 +150,10 @@ def build_lights(scene, geom, mats) -> LightTable:
 
 
 def _diffusing(mats, m) -> bool:
-    """A trans surface that transmits part of its light diffusely (a diffusing window)."""
+    """A trans surface that transmits part of its light diffusely (a diffusing window), or a
+    function material that scatters light through itself (its ``scatters_through``: BSDF)."""
+    if mats.kind[m] == kinds.FUNC:
+        return bool(getattr(mats.funcmats.get(int(m)), "scatters_through", False))
     return bool(mats.kind[m] == kinds.WARD and mats.trans[m] > 0 and mats.tspec[m] < 1)
 
 

@@ -144,6 +144,9 @@ class KlemsMaterial:
         r = np.zeros(9)
         r[:len(self.rargs[:9])] = self.rargs[:9]
         self.rf, self.rb, self.td = r[0:3], r[3:6], r[6:9]
+        #: light passes through it scattered: sensors sample towards it (lights.table)
+        self.scatters_through = bool(any(b.startswith("Transmission") for b in
+                                         self.data.blocks) or np.any(self.td > 0))
         self.color = np.ones(3)
 
     def frame(self, P, D, Ng, T):
@@ -158,6 +161,14 @@ class KlemsMaterial:
         x = normalize(np.cross(up, Ng))
         y = np.cross(Ng, x)
         return x, y, Ng
+
+    def patches(self):
+        """Patch-importance sampling table (``klems_sampling.PatchTable``), built once."""
+        if getattr(self, "_patches", None) is None:
+            from daylum.modifiers.klems_sampling import PatchTable
+
+            self._patches = PatchTable(self)
+        return self._patches
 
     def local(self, v, x, y, z):
         """Directions v (k, 3) in the local frame x, y, z (each (k, 3))."""
@@ -200,15 +211,22 @@ class KlemsMaterial:
 _OTHER = {"Transmission Front": "Transmission Back", "Transmission Back": "Transmission Front"}
 
 
+#: share of scattered samples drawn by patch importance (the rest cosine-weighted, which
+#: covers the Lambertian extras) on lanes whose BSDF is tabulated (daylum.modifiers.klems_sampling)
+Q_PATCH = 0.8
+
+
 class KlemsLobes:
     """BSDF of Klems materials at k hits (interface of ward.Lobes).
 
-    Cosine-weighted sampling of the reflected or transmitted side; on aBSDF lanes with a
-    through part c (``klems_peak``) a straight-through delta lobe is chosen with probability
-    ``pthru`` and the scattered value inside the peak cone is fmin + surround."""
+    Scattered directions: with probability Q_PATCH drawn by the matrix column of the view's
+    patch (``klems_sampling``), else cosine-weighted on the reflected or transmitted side. On
+    aBSDF lanes with a through part c (``klems_peak``) a straight-through delta lobe is chosen
+    with probability ``pthru``, the value in the peak's patches is the Lambertian level fmin
+    and the scattered part is sampled cosine-weighted only."""
 
     def __init__(self, fms, mm, P, D, Ng, n, col, T):
-        from daylum.modifiers.klems_peak import through
+        from daylum.modifiers.klems_peak import OFFSETS, through
 
         k = len(D)
         self.n = n
@@ -219,9 +237,10 @@ class KlemsLobes:
         self.cd = np.zeros((k, 3))
         self.ctd = np.zeros((k, 3))
         self.cthru = np.zeros((k, 3))
-        self.surr = np.zeros(k)
+        self.peak = np.full((k, len(OFFSETS)), -1, np.int64)
         self.fmin = np.zeros(k)
-        self.minpsa = np.zeros(k)
+        self.q = np.zeros(k)
+        self.rows = (np.zeros(k, np.int64), np.zeros(k, np.int64))
         self.groups = []
         front = dot(D, Ng) < 0
         for mid in np.unique(mm):
@@ -230,10 +249,16 @@ class KlemsLobes:
             self.x[sel], self.y[sel], self.z[sel] = fm.frame(P[sel], D[sel], Ng[sel], T[sel])
             self.cd[sel] = np.where(front[sel, None], fm.rf, fm.rb) * col[sel]
             self.ctd[sel] = fm.td * col[sel]
+            vl = self._local(-D[sel], sel)
             if fm.absdf:
-                c, self.surr[sel], self.fmin[sel] = through(fm, self._local(-D[sel], sel))
+                c, self.fmin[sel], self.peak[sel] = through(fm, vl)
                 self.cthru[sel] = c[:, None] * col[sel]
-                self.minpsa[sel] = fm.minpsa
+            tab = fm.patches()
+            if tab.ok:
+                rs, rj = tab.rows(vl)
+                self.rows[0][sel], self.rows[1][sel] = rs, rj
+                use = tab.usable((rs, rj)) & ~np.any(self.cthru[sel] > 0, axis=1)
+                self.q[sel] = np.where(use, Q_PATCH, 0.0)
             self.groups.append((sel, fm))
         self.which = np.empty(k, np.int64)
         for g, (sel, _) in enumerate(self.groups):
@@ -247,28 +272,33 @@ class KlemsLobes:
         return np.column_stack([dot(v, self.x[L]), dot(v, self.y[L]), dot(v, self.z[L])])
 
     def eval(self, wi, sel=None):
-        from daylum.modifiers.klems_peak import in_cone
+        from daylum.modifiers.klems_peak import in_peak
 
         L = np.arange(len(self.n)) if sel is None else np.asarray(sel)
         cosi = dot(self.n[L], wi)
         up = cosi > 0
         acos = np.abs(cosi)
         f = np.zeros(len(L))
+        dens = np.zeros(len(L))
         wl = self._local(wi, L)
         vl = self._local(self.wo[L], L)
+        q = self.q[L]
         for g, (_, fm) in enumerate(self.groups):
             j = np.flatnonzero(self.which[L] == g)
-            if len(j):
-                f[j] = fm.value(wl[j], vl[j])
-        peak = self.pthru[L] > 0
-        if np.any(peak):
-            j = np.flatnonzero(peak)
-            cone = in_cone(wl[j], vl[j], self.minpsa[L[j]])
-            jj = j[cone]
-            f[jj] = self.fmin[L[jj]] + self.surr[L[jj]]
+            if len(j) == 0:
+                continue
+            f[j] = fm.value(wl[j], vl[j])
+            jp = j[self.pthru[L[j]] > 0]
+            if len(jp):
+                jj = jp[in_peak(fm, wl[jp], vl[jp], self.peak[L[jp]])]
+                f[jj] = self.fmin[L[jj]]
+            jq = j[q[j] > 0]
+            if len(jq):
+                rows = (self.rows[0][L[jq]], self.rows[1][L[jq]])
+                dens[jq] = fm.patches().density(rows, wl[jq])
         fd = np.where(up[:, None], self.cd[L], self.ctd[L]) / np.pi
         fc = (f[:, None] + fd) * acos[:, None]
-        pdf = (1.0 - self.pthru[L]) * 0.5 * acos / np.pi
+        pdf = (1.0 - self.pthru[L]) * ((1.0 - q) * 0.5 / np.pi + q * dens) * acos
         return fc, pdf
 
     def sample(self, u0, u1, u2):
@@ -280,8 +310,16 @@ class KlemsLobes:
         z = np.sqrt(np.maximum(0.0, 1 - u1))
         thru = u0 < self.pthru
         us = (u0 - self.pthru) / np.maximum(1.0 - self.pthru, 1e-300)
+        patch = ~thru & (us < self.q)
+        uc = (us - self.q) / np.maximum(1.0 - self.q, 1e-300)
         wi = (r * np.cos(phi))[:, None] * t + (r * np.sin(phi))[:, None] * s \
-            + np.where(us < 0.5, z, -z)[:, None] * self.n
+            + np.where(uc < 0.5, z, -z)[:, None] * self.n
+        for sel, fm in self.groups:
+            j = sel[patch[sel]]
+            if len(j):
+                rows = (self.rows[0][j], self.rows[1][j])
+                wl = fm.patches().sample(rows, us[j] / self.q[j], u1[j], u2[j])
+                wi[j] = wl[:, :1] * self.x[j] + wl[:, 1:2] * self.y[j] + wl[:, 2:] * self.z[j]
         wi = np.where(thru[:, None], -self.wo, wi)
         fc, pdf = self.eval(wi)
         weight = fc / np.maximum(pdf, 1e-300)[:, None]

@@ -16,8 +16,11 @@ Lambertian level (the block's least value, taken as 0 below 0.01 / pi) is under 
 
 These are rtrace's rules for aBSDF (Radiance 6, m_bsdf semantics; checked in
 tests/modifiers/test_absdf.py). Shadow rays pass with c; every other ray continues straight
-on with c (sampled as a delta lobe); the rest of the BSDF scatters, with the value in the
-peak cone replaced by fmin + s so that the peak is not counted twice.
+on with c (sampled as a delta lobe); the rest of the BSDF scatters, with the peak's patches
+left at fmin, so the whole BSDF is counted exactly once. (rtrace, for light sources only,
+puts fmin + s into a cone about the through direction instead: a fill-in that adds
+s x the cone's projected solid angle to sun light through such windows at -ab >= 1;
+sky light, which rtrace does not treat as a source, it counts as daylum does.)
 """
 
 from __future__ import annotations
@@ -29,36 +32,55 @@ _AX = [(0.0, 0.0)] + [(a * m, b * m) for m in (0.6, 1.2, 1.8, 2.4)
                       for a, b in ((-1, 0), (0, 1), (0, -1), (1, 0))]
 _DG = [(a * m, b * m) for m in (0.6, 1.2, 1.8) for a, b in ((-1, 1), (-1, -1), (1, 1), (1, -1))]
 OFFSETS = np.array(_AX + _DG)
-#: solid angle of the sun (0.5 degree disc): rtrace's peak cone for a source of that size
-SUN_OMEGA = 6.0e-5
 
 
-def _block(vl):
-    """Transmission block name per lane for light arriving from the far side of v."""
+def _block(fm, vl):
+    """Name (k,) of the transmission block for light arriving from the far side of views vl."""
     return np.where(vl[:, 2] > 0, "Transmission Back", "Transmission Front")
 
 
-def through(fm, vl: np.ndarray):
-    """Through transmittance (k,), surround BTDF (k,), Lambertian level (k,) for views vl (k, 3).
+def _get(fm, name):
+    other = "Transmission Front" if name == "Transmission Back" else "Transmission Back"
+    return fm.data.blocks.get(str(name)) or fm.data.blocks.get(other)
 
-    vl: local unit view directions (pointing away from the surface towards the viewer)."""
+
+def through(fm, vl: np.ndarray):
+    """Through part for views vl (k, 3) (local, unit, pointing to the viewer).
+
+    Returns c (k,) through transmittance, fmin (k,) the Lambertian level, peak (k, 29) the
+    row-basis patch indices of the light directions that make up the peak (-1: none)."""
     k = len(vl)
+    nd = len(OFFSETS)
     c = np.zeros(k)
-    s = np.zeros(k)
     fmin = np.zeros(k)
-    names = _block(vl)
+    peak = np.full((k, nd), -1, np.int64)
+    names = _block(fm, vl)
     for name in np.unique(names):
         j = np.flatnonzero(names == name)
-        blk = fm.data.blocks.get(str(name)) or fm.data.blocks.get(
-            "Transmission Front" if name == "Transmission Back" else "Transmission Back")
+        blk = _get(fm, name)
         if blk is None:
             continue
         M, rb, cb = blk
         lo = float(M.min())
         lo = lo if lo > 0.01 / np.pi else 0.0      # rtrace ignores a Lambertian level below
         fmin[j] = lo
-        c[j], s[j] = _peak(fm, vl[j], rb, cb, lo)
-    return c, s, fmin
+        c[j], peak[j] = _peak(fm, vl[j], rb, cb, lo)
+    return c, fmin, peak
+
+
+def in_peak(fm, wl, vl, peak) -> np.ndarray:
+    """Light directions wl (k, 3) falling in the peak patches ``peak`` (k, 29) of views vl."""
+    out = np.zeros(len(wl), bool)
+    other = (wl[:, 2] > 0) != (vl[:, 2] > 0)
+    names = _block(fm, vl)
+    for name in np.unique(names):
+        j = np.flatnonzero((names == name) & other)
+        blk = _get(fm, name)
+        if len(j) == 0 or blk is None:
+            continue
+        il = blk[1].index(wl[j], 1.0)
+        out[j] = np.any(peak[j] == il[:, None], axis=1)
+    return out
 
 
 def _peak(fm, vl, rb, cb, lo):
@@ -74,17 +96,19 @@ def _peak(fm, vl, rb, cb, lo):
     f = fm.value(tf, vr).reshape(k, nd)
     il, iv = rb.index(tf, 1.0), cb.index(vr, -1.0)
     om = np.minimum(rb.psa[il], cb.psa[iv]).reshape(k, nd)
-    pid = (il * cb.n + iv).reshape(k, nd)
+    il = il.reshape(k, nd)
+    pid = il * cb.n + iv.reshape(k, nd)
     # by value, brightest first; the same patch pair met twice is one sample
     order = np.lexsort((pid, -f), axis=1)
     f = np.take_along_axis(f, order, axis=1)
     om = np.take_along_axis(om, order, axis=1)
     pid = np.take_along_axis(pid, order, axis=1)
+    il = np.take_along_axis(il, order, axis=1)
+    members = np.full((k, nd), -1, np.int64)
     peak = np.zeros(k)
     tomsum = np.zeros(k)
     vypeak = np.zeros(k)
     ns = np.zeros(k)
-    surr = np.zeros(k)
     tomsurr = np.zeros(k)
     none = f[:, 0] <= 1e-9
     for i in range(nd):
@@ -98,22 +122,9 @@ def _peak(fm, vl, rb, cb, lo):
         tomsum += np.where(a, om[:, i], 0.0)
         vypeak += np.where(a, f[:, i], 0.0)
         ns += a
-        surr += np.where(b, f[:, i] * om[:, i], 0.0)
+        members[:, i] = np.where(a, il[:, i], -1)
         tomsurr += np.where(b, om[:, i], 0.0)
     none |= tomsurr < 0.2 * tomsum
-    with np.errstate(divide="ignore", invalid="ignore"):
-        surr = np.where(tomsurr > 0, surr / np.where(tomsurr > 0, tomsurr, 1.0), 0.0)
     peak = np.maximum(peak - tomsum * lo, 0.0)
-    surr = np.maximum(surr - lo, 0.0)
     none |= peak < 0.0005
-    return np.where(none, 0.0, peak), np.where(none, 0.0, surr)
-
-
-def in_cone(wl, vl, minpsa, omega=SUN_OMEGA):
-    """Light directions wl (k, 3) inside the peak cone of views vl (k, 3): (k,) bool."""
-    other = (wl[:, 2] > 0) != (vl[:, 2] > 0)
-    dx = wl[:, 0] + vl[:, 0]
-    dy = wl[:, 1] + vl[:, 1]
-    tom = omega * np.abs(wl[:, 2])
-    r2 = (2.5 * 4.0 / np.pi) * (tom + minpsa + 2.0 * np.sqrt(tom * minpsa))
-    return other & (dx * dx + dy * dy <= r2)
+    return np.where(none, 0.0, peak), np.where(none[:, None], -1, members)

@@ -94,21 +94,51 @@ def test_absdf_peak_extraction_vs_rtrace(tmp_path, radiance, width, level):
 
 @pytest.mark.parametrize("mat", [ABSDF, BSDF])
 def test_window_light_with_one_bounce_vs_rtrace(tmp_path, radiance, mat):
-    """The through part plus what the window scatters (rtrace -ab 1, many ambient samples,
-    -ss 0): aBSDF and thin BSDF (whose shadow rays are blocked, so all of it comes by
-    scattering at the window) both agree with rtrace within 4 combined standard errors."""
+    """The sun through the window plus what the window scatters (rtrace -ab 1, many ambient
+    samples, -ss 0 -st 0). Thin BSDF (shadow rays blocked, so all of it comes by scattering at
+    the window): within 4 combined standard errors. aBSDF: rtrace adds, for light sources
+    only, a "surround" fill-in in the peak cone on top of the through part it already passed
+    (an over-count daylum does not copy), so daylum is 0-5 % below rtrace there."""
     m = _blurred(9.0, 0.05)
     write_klems(tmp_path / "b.xml", {"Transmission Front": m, "Transmission Back": m.T})
     for patch in (0, 45):
         c = patch_centres()[patch]
         write(tmp_path, {"s.rad": _sun(c) + mat.format(xml="b.xml") + WINDOW})
         sensor = [[0, 0, -1, 0, 0, 1]]
-        got, gerr = _daylum(tmp_path, "s.rad", sensor, samples=4096, bounces=1)
+        got, gerr = _daylum(tmp_path, "s.rad", sensor, samples=4096, bounces=1,
+                            target_error=0)
         ref, rerr = _rtrace_I(radiance, tmp_path, "s.rad", sensor, "-ab", "1", "-ad", "8192",
-                              "-as", "0", "-aa", "0", "-ss", "0", repeat=6)
-        assert abs(got[0] - ref[0]) <= 4 * np.hypot(gerr[0], rerr[0]), (got, gerr, ref, rerr)
-        if mat == BSDF:  # thin BSDF: shadow rays blocked, as rtrace -ab 0
+                              "-as", "0", "-aa", "0", "-ss", "0", "-st", "0", repeat=6)
+        tol = 4 * np.hypot(gerr[0], rerr[0])
+        if mat == BSDF:
+            assert abs(got[0] - ref[0]) <= tol, (got, gerr, ref, rerr)
+            # shadow rays are blocked at a thin BSDF, as at rtrace -ab 0
             assert _daylum(tmp_path, "s.rad", sensor, samples=4, direct_only=True)[0][0] == 0
+        else:
+            assert 0.95 * ref[0] - tol <= got[0] <= ref[0] + tol, (got, gerr, ref, rerr)
+
+
+@pytest.mark.parametrize("mat", [ABSDF, BSDF])
+def test_peaked_window_under_uniform_sky_closed_form(tmp_path, radiance, mat):
+    """Uniform sky L over a large horizontal window with a peaked Klems matrix f(l, v): the
+    sensor below gets E = L sum_v sum_l f(l, v) omega_l omega_v (omega: projected solid
+    angles), whether the peak passes straight (aBSDF) or scatters (BSDF); rtrace -ab 2 too."""
+    from tests.modifiers.klems_xml import projected_solid_angles as psa
+
+    m = _blurred(9.0, 0.05)
+    write_klems(tmp_path / "b.xml", {"Transmission Front": m, "Transmission Back": m.T})
+    L = 10.0
+    sky = f"void glow skyglow 0 0 4 {L} {L} {L} 0\nskyglow source sky 0 0 4 0 0 1 180\n"
+    big = WINDOW.replace("30", "300")
+    write(tmp_path, {"s.rad": sky + mat.format(xml="b.xml") + big})
+    want = L * psa() @ m @ psa()
+    sensor = [[0, 0, -1, 0, 0, 1]]
+    got, err = _daylum(tmp_path, "s.rad", sensor, samples=2048, bounces=2, target_error=0)
+    ref, rerr = _rtrace_I(radiance, tmp_path, "s.rad", sensor, "-ab", "2", "-ad", "1024",
+                          "-as", "0", "-aa", "0", "-st", "0", repeat=3)
+    assert abs(got[0] - want) <= 4 * err[0] + 0.003 * want, (got, err, want)
+    assert abs(ref[0] - want) <= 4 * rerr[0] + 0.005 * want, (ref, rerr, want)
+    assert err[0] < 0.05 * want
 
 
 def _view_factor(a, h):
