@@ -1,8 +1,8 @@
 """XML BSDF data forms, and the clear errors for what daylum does not trace.
 
-BSDF with Klems matrices is traced (``daylum.modifiers.klems``); BSDF with tensor-tree data,
-aBSDF and WGMDfunc are refused with one error naming file:line and, for XML files, the data
-form the file holds (LBNL/Klems matrices or a tensor tree). See docs/modifiers.md.
+BSDF and aBSDF with Klems matrices are traced (``daylum.modifiers.klems``, peak extraction
+for aBSDF in ``klems_peak``); XML files with tensor-tree data are refused with one error
+naming file:line and the data form the file holds. See docs/modifiers.md.
 """
 
 from __future__ import annotations
@@ -41,5 +41,5 @@ def refuse(mod):
     if t == "WGMDfunc":
         raise fail(mod, "WGMDfunc is not supported yet")
     path = file_arg(mod, 0)
-    raise fail(mod, f"{t} materials (XML BSDF data) are not supported yet; "
+    raise fail(mod, f"{t} with this XML data is not supported yet (Klems matrices are); "
                     f"{path} holds {data_form(path)} data")
