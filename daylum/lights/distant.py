@@ -221,7 +221,16 @@ class Portals:
     def _corners(self, x, n):
         """Per point and fine triangle: bilinear density corners (m, K, 4) over the square of
         Arvo's uniform spherical-triangle map, the triangles' solid angles (m, K) and their
-        selection probabilities (m, K)."""
+        selection probabilities (m, K). A sensor's paths share one point: computed once per
+        distinct (x, n)."""
+        if len(x) > 64:
+            u, inv = np.unique(np.column_stack([x, n]), axis=0, return_inverse=True)
+            if len(u) < len(x) // 2:
+                inv = inv.reshape(-1)
+                return tuple(a[inv] for a in self._corners_of(u[:, :3], u[:, 3:]))
+        return self._corners_of(x, n)
+
+    def _corners_of(self, x, n):
         from daylum.lights.spherical import solid_angle
 
         t = self._fine()[0]
