@@ -15,8 +15,11 @@ entry differs (tests/modifiers/test_klems.py). The extra
 diffuse arguments add Lambertian front/back reflection and transmission. Tensor-tree data
 is refused (``daylum.modifiers.bsdf``). Sampling is cosine-weighted on the reflected or
 transmitted side (patch-importance sampling is future work). As in rtrace, shadow rays stop
-at a BSDF (light through it is counted where paths scatter on it, with next-event
-estimation there), and ``thick`` is taken as 0. aBSDF (``mod aBSDF id 5+ BSDFfile ux uy uz
+at a thin BSDF (light through it is counted where paths scatter on it, with next-event
+estimation there). A BSDF with a thickness is rtrace's proxy for geometry behind it:
+shadow rays pass it unaltered and rays reaching its hidden side (the back for thick > 0,
+the front for thick < 0) pass straight on; not done: rtrace's offset of transmitted rays and
+of the transmitted direct part by the thickness, and camera rays passing it. aBSDF (``mod aBSDF id 5+ BSDFfile ux uy uz
 funcfile transform``) splits off the transmission peak (``daylum.modifiers.klems_peak``):
 shadow rays and every other ray pass straight through with it, the rest scatters.
 """
@@ -138,6 +141,7 @@ class KlemsMaterial:
         self.prog = cal_program(mod, file_arg(mod, 1))
         self.up = [self.prog.evaluator(e) for e in p.sargs[1 + off:4 + off]]
         self.xf = transform(mod, 5 + off)
+        self.thick_expr = None if self.absdf else self.prog.evaluator(p.sargs[0])
         bases = [b for _, rb, cb in self.data.blocks.values() for b in (rb, cb)]
         self.minpsa = float(min(b.psa.min() for b in bases))
         self.rargs = rargs(mod)
@@ -174,11 +178,23 @@ class KlemsMaterial:
         """Directions v (k, 3) in the local frame x, y, z (each (k, 3))."""
         return np.column_stack([dot(v, x), dot(v, y), dot(v, z)])
 
+    def thickness(self, P, D, Ng, T) -> np.ndarray:
+        """BSDF thickness (k,) at hits (world units; 0 for aBSDF and below 1e-6)."""
+        k = len(D)
+        if self.thick_expr is None:
+            return np.zeros(k)
+        loc = to_local(ray_env(P, D, Ng, T), self.xf)
+        th = np.broadcast_to(guarded(self.mod, self.thick_expr, loc, self.rargs), (k,))
+        th = th * (1.0 if self.xf is None else self.xf.scale)
+        return np.where(np.abs(th) <= 1e-6, 0.0, th)
+
     def shadow_pass(self, P, D, N, t) -> np.ndarray:
         """Straight-through transmission (k, 3) for shadow rays along D hitting at P (normals
-        N, distances t): aBSDF's through part, 0 for BSDF (rtrace blocks them at a thin BSDF)."""
+        N, distances t), as rtrace: aBSDF's through part; for BSDF 0 (thin: blocked) or 1 (a
+        thickness: the proxy lets them through to the geometry it stands for)."""
         if not self.absdf:
-            return np.zeros((len(D), 3))
+            th = self.thickness(P, D, N, t)
+            return np.repeat((th != 0).astype(float)[:, None], 3, axis=1)
         from daylum.modifiers.klems_peak import through
 
         x, y, z = self.frame(P, D, N, t)
@@ -240,6 +256,7 @@ class KlemsLobes:
         self.peak = np.full((k, len(OFFSETS)), -1, np.int64)
         self.fmin = np.zeros(k)
         self.q = np.zeros(k)
+        self.hidden = np.zeros(k, bool)
         self.rows = (np.zeros(k, np.int64), np.zeros(k, np.int64))
         self.groups = []
         front = dot(D, Ng) < 0
@@ -253,6 +270,8 @@ class KlemsLobes:
             if fm.absdf:
                 c, self.fmin[sel], self.peak[sel] = through(fm, vl)
                 self.cthru[sel] = c[:, None] * col[sel]
+            th = fm.thickness(P[sel], D[sel], Ng[sel], T[sel])
+            self.hidden[sel] = ((th > 0) & ~front[sel]) | ((th < 0) & front[sel])
             tab = fm.patches()
             if tab.ok:
                 rs, rj = tab.rows(vl)
@@ -263,8 +282,12 @@ class KlemsLobes:
         self.which = np.empty(k, np.int64)
         for g, (sel, _) in enumerate(self.groups):
             self.which[sel] = g
+        # a BSDF with a thickness hides its far side: rays hitting it there pass straight on
+        self.cthru[self.hidden] = 1.0
+        self.q[self.hidden] = 0.0
         lum = self.cthru @ np.array([0.265, 0.670, 0.065])
         self.pthru = np.where(lum > 0, np.clip(lum, 0.1, 0.9), 0.0)
+        self.pthru[self.hidden] = 1.0
         self.prob = np.full((k, 2), 0.5)
         self.alive = np.ones(k, bool)
 
@@ -297,7 +320,7 @@ class KlemsLobes:
                 rows = (self.rows[0][L[jq]], self.rows[1][L[jq]])
                 dens[jq] = fm.patches().density(rows, wl[jq])
         fd = np.where(up[:, None], self.cd[L], self.ctd[L]) / np.pi
-        fc = (f[:, None] + fd) * acos[:, None]
+        fc = (f[:, None] + fd) * (acos * ~self.hidden[L])[:, None]
         pdf = (1.0 - self.pthru[L]) * ((1.0 - q) * 0.5 / np.pi + q * dens) * acos
         return fc, pdf
 

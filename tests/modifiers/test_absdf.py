@@ -164,3 +164,26 @@ def test_diffusing_bsdf_window_under_uniform_sky_closed_form(tmp_path):
     want = np.pi * tau * L * _view_factor(30.0, 1.0)
     assert np.all(np.abs(got - want) <= 4 * err + 0.002 * want), (got, err, want)
     assert np.all(err < 0.02 * want)
+
+
+@pytest.mark.parametrize("thick, side", [(0.01, +1), (0.01, -1), (-0.01, +1)])
+def test_bsdf_with_thickness_is_a_proxy_as_in_rtrace(tmp_path, radiance, thick, side):
+    """A BSDF with a thickness stands for geometry behind it (rtrace's proxy rule): shadow
+    rays pass it unaltered (E = E_sun cos at -ab 0), rays reaching its hidden side (the back
+    for thick > 0, the front for thick < 0) pass straight on, and from the visible side it
+    scatters as usual, so there -ab 1 adds the window's transmission on top."""
+    m = _blurred(9.0, 0.05)
+    write_klems(tmp_path / "b.xml", {"Transmission Front": m, "Transmission Back": m.T})
+    c = patch_centres()[45]
+    mat = f"void BSDF m 6 {thick} b.xml 0 1 0 .\n0\n0\n"
+    write(tmp_path, {"s.rad": _sun(c * [1, 1, side]) + mat + WINDOW})
+    sensor = [[0, 0, -side, 0, 0, side]]
+    e_sun = 1000 * OMEGA_SUN * c[2]
+    got0, _ = _daylum(tmp_path, "s.rad", sensor, samples=4, direct_only=True)
+    assert abs(got0[0] / e_sun - 1) < 0.002
+    got, gerr = _daylum(tmp_path, "s.rad", sensor, samples=2048, bounces=1, target_error=0)
+    ref, rerr = _rtrace_I(radiance, tmp_path, "s.rad", sensor, "-ab", "1", "-ad", "4096",
+                          "-as", "0", "-aa", "0", "-st", "0", repeat=4)
+    assert abs(got[0] - ref[0]) <= 4 * np.hypot(gerr[0], rerr[0]) + 0.002 * ref[0]
+    hidden = (thick > 0) == (side > 0)          # the sensor's rays reach the hidden side
+    assert (got[0] / e_sun < 1.001) if hidden else (got[0] / e_sun > 1.2)
