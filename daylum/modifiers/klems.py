@@ -11,17 +11,19 @@ Back", both behind "Reflection Front" (Radiance takes the file's front as the si
 the normal and evaluates with the view direction as the incident one; for transmission the
 two swaps cancel). A direction's patch uses theta = acos|z| and its azimuth, reversed (+180
 degrees) for v. These are real rtrace's conventions, found with random matrices where every
-entry differs (tests/modifiers/test_klems.py). The extra
-diffuse arguments add Lambertian front/back reflection and transmission. Tensor-tree data
-is refused (``daylum.modifiers.bsdf``). Sampling is cosine-weighted on the reflected or
-transmitted side (patch-importance sampling is future work). As in rtrace, shadow rays stop
-at a thin BSDF (light through it is counted where paths scatter on it, with next-event
-estimation there). A BSDF with a thickness is rtrace's proxy for geometry behind it:
-shadow rays pass it unaltered and rays reaching its hidden side (the back for thick > 0,
-the front for thick < 0) pass straight on; not done: rtrace's offset of transmitted rays and
-of the transmitted direct part by the thickness, and camera rays passing it. aBSDF (``mod aBSDF id 5+ BSDFfile ux uy uz
-funcfile transform``) splits off the transmission peak (``daylum.modifiers.klems_peak``):
-shadow rays and every other ray pass straight through with it, the rest scatters.
+entry differs (tests/modifiers/test_klems.py).
+
+The extra diffuse arguments add Lambertian front/back reflection and transmission.
+Tensor-tree data is refused (``daylum.modifiers.bsdf``). Scattered directions are drawn by
+the matrix column of the view's patch (``klems_sampling``) mixed with cosine sampling. As
+in rtrace, shadow rays stop at a thin BSDF (light through it is counted where paths scatter
+on it, with next-event estimation there). A BSDF with a thickness is rtrace's proxy for
+geometry behind it: shadow rays pass it unaltered and rays reaching its hidden side (the
+back for thick > 0, the front for thick < 0) pass straight on; not done: rtrace's offset of
+transmitted rays and of the transmitted direct part by the thickness, and camera rays
+passing it. aBSDF (``mod aBSDF id 5+ BSDFfile ux uy uz funcfile transform``) splits off
+the transmission peak (``daylum.modifiers.klems_peak``): shadow rays and every other ray
+pass straight through with it, the rest scatters.
 """
 
 from __future__ import annotations
