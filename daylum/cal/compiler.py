@@ -226,11 +226,18 @@ class Compiler:
         if isinstance(ent, Definition):
             if ent.params is None:
                 raise CalError(f"{n.name} is a variable, called here as a function", file, line)
-            if nargs != len(ent.params):
+            if nargs < len(ent.params):
                 raise CalError(f"{n.name}() takes {len(ent.params)} arguments "
                                f"({', '.join(ent.params)}), given {nargs}", file, line)
+            args = n.args
+            if nargs > len(ent.params):  # as Radiance: the extra arguments are never used
+                args = args[:len(ent.params)]
+                self.program.notes.append(
+                    (file, line, f"{n.name}() takes {len(ent.params)} arguments "
+                                 f"({', '.join(ent.params)}), given {nargs}: the extra ones "
+                                 "are ignored, as in Radiance"))
             cell = owner.compiler.cell(ent.key, ent)
-            makers, consts = self._arg_makers(n.args, file)
+            makers, consts = self._arg_makers(args, file)
             fn = user_call(n.name, cell, makers, file, line)
             if consts and cell.ready:
                 c = const_eval(fn)
@@ -350,9 +357,10 @@ class Compiler:
             name = ent.name
 
             def call(L, args):
-                if len(args) != np_:
+                if len(args) < np_:
                     raise CalError(f"{name}() takes {np_} arguments, given {len(args)}",
                                    ent.file, ent.line)
+                args = args[:np_]  # extra ones ignored, as in Radiance
                 return enter(L, name, cell.fn, args, ent.file, ent.line)
 
             return FuncRef(name, call, (np_, np_))

@@ -35,7 +35,8 @@ class Scope(Protocol):
 
     def ref(self, name: str, line: int) -> str: ...
 
-    def define(self, name: str, line: int, is_function: bool) -> str: ...
+    def define(self, name: str, line: int, is_function: bool, file: str | None = None) -> str:
+        ...
 
 
 def tokenize(text: str, file: str, line: int = 1) -> list[tuple[str, str, int]]:
@@ -156,7 +157,7 @@ class Parser:
         else:
             raise self._error(f"'=' or ':' expected after {name}")
         self.pos += 1
-        key = self.scope.define(name, line, params is not None)
+        key = self.scope.define(name, line, params is not None, self.file)
         self.params = params or ()
         try:
             body = self.expr()

@@ -46,6 +46,7 @@ class Program:
         self.defs: dict[str, Definition] = {}
         self.bound_global: dict[str, int] = {}  # plain name -> line of first global use
         self.declared: set[str] = set()  # local keys defined so far (while parsing)
+        self.notes: list[tuple] = []  # (file, line, note): what Radiance allows and daylum notes
         self.compiler = Compiler(self)
         self._evaluators: dict[tuple[str, str], Evaluator] = {}
 
@@ -69,7 +70,7 @@ class Program:
             return name
         return key
 
-    def define(self, name: str, line: int, is_function: bool) -> str:
+    def define(self, name: str, line: int, is_function: bool, file: str | None = None) -> str:
         if name.startswith("`"):
             return self._local(name[1:])
         if name.endswith("`"):
@@ -77,10 +78,13 @@ class Program:
         if "`" in name or self.is_global:
             return name
         if name in self.bound_global:
-            raise CalError(
-                f"{name} is defined here, but line {self.bound_global[name]} of this file "
-                f"already used the global {name}; write `{name} where the local one is meant, "
-                "or rename it", self.file, line)
+            # as in Radiance, the lines above keep the global meaning; the lines below see
+            # this file's own definition. Kept as a note (``Program.notes``)
+            self.notes.append(
+                (file or self.file, line,
+                 f"{name} is defined here, but line {self.bound_global[name]} of this file "
+                 f"already used the global {name} (which it keeps, as in Radiance); write "
+                 f"`{name} where the local one is meant"))
         key = self._local(name)
         self.declared.add(key)
         return key
@@ -185,8 +189,9 @@ class _NoRecord:
     def ref(self, name: str, line: int) -> str:
         return self.program.ref(name, 0)
 
-    def define(self, name: str, line: int, is_function: bool) -> str:
-        raise CalError("a definition where an expression was expected", self.program.file, line)
+    def define(self, name: str, line: int, is_function: bool, file: str | None = None) -> str:
+        raise CalError("a definition where an expression was expected",
+                       file or self.program.file, line)
 
 
 def _global_has(name: str) -> bool:

@@ -65,10 +65,25 @@ def test_runaway_recursion_is_an_error():
         ev("f(1)", "f(x) = f(x+1) + 1;")
 
 
-def test_global_then_local_definition_conflicts():
-    with pytest.raises(CalError, match="already used the global A1") as err:
-        cal.compile_text("x = A1*2;\nA1 = 3;", "t.cal")
-    assert str(err.value).startswith("t.cal:2:")
+def test_global_then_local_definition_keeps_global_meaning_above():
+    """As rtrace does (checked: a brightfunc file `b = sq(3)/100; sq(x) = 50;` gives 0.09,
+    the global sq): lines above a local definition keep the global meaning, lines below see
+    the local one; the shadowing is kept as a note with file:line."""
+    prog = cal.compile_text("x = A1*2;\nA1 = 3;\ny = A1*2;", "t.cal")
+    assert prog.evaluator("x")({}, (7,))[0] == 14
+    assert prog.evaluator("y")({}, (7,))[0] == 6
+    (file, line, note), = prog.notes
+    assert (file, line) == ("t.cal", 2) and "already used the global A1" in note
+
+
+def test_radiance_library_files_that_shadow_globals_load(radiance):
+    """Radiance's bezier2.cal and root.cal define bezier/abs after using the global ones."""
+    from daylum.radiance_ref import radiance_dirs
+
+    lib = radiance_dirs()[1]
+    for name in ("bezier2.cal", "root.cal"):
+        prog = cal.compile_text((lib / name).read_text(), name)
+        assert prog.notes
 
 
 def test_backquote_local_avoids_conflict():
@@ -227,3 +242,26 @@ def test_ray_variables_an_evaluator_needs():
     assert prog.evaluator("v").ray_variables == {"Nz", "Px", "Dy"}
     assert prog.evaluator("Idz").ray_variables == {"RdotP"}
     assert prog.evaluator("2 + A3").ray_variables == frozenset()
+
+
+def test_extra_call_arguments_are_ignored_as_in_radiance(radiance):
+    """rcalc -e 'f(x)=2*x' -e '$1=f(3,4)' prints 6: the extra argument is never used. daylum
+    gives the same and keeps a note with file:line; too few arguments stay an error."""
+    assert float(radiance("rcalc", "-n", "-e", "f(x)=2*x", "-e", "$1=f(3,4)")) == 6
+    prog = cal.compile_text("f(x) = 2*x;\ny = f(3, 4);", "t.cal")
+    assert prog.evaluator("y")({}, ())[0] == 6
+    assert any(n[:2] == ("t.cal", 2) and "extra ones are ignored" in n[2] for n in prog.notes)
+    with pytest.raises(CalError, match="t.cal:2: f\\(\\) takes 2 arguments"):
+        cal.compile_text("f(x, z) = 2*x;\ny = f(3);", "t.cal").evaluator("y")
+
+
+def test_radiance_cielab_de94_matches_rcalc(radiance):
+    """Radiance's cielab.cal dE94 (which passes extra arguments) gives rcalc's value."""
+    from daylum.radiance_ref import radiance_dirs
+
+    lib = radiance_dirs()[1]
+    want = float(radiance("rcalc", "-n", "-f", str(lib / "cielab.cal"), "-e",
+                          "$1=dE94(.3,.4,.2,.31,.41,.2)"))
+    prog = cal.compile_text((lib / "cielab.cal").read_text(), "cielab.cal")
+    prog.add_text("q = dE94(.3,.4,.2,.31,.41,.2);", "<test>")
+    assert prog.evaluator("q")({}, ())[0] == pytest.approx(want, rel=1e-7)
