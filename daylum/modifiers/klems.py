@@ -102,6 +102,20 @@ class KlemsData:
             raise fail(mod, f"{path}: no Klems 'Visible' scattering data found")
 
 
+def _load(mod, path) -> KlemsData:
+    """KlemsData of a file, read once per file version (path, size, modification time)."""
+    import os
+
+    try:
+        st = os.stat(path)
+        key = (str(path), st.st_size, st.st_mtime_ns)
+    except OSError:
+        key = (str(path), None, None)
+    if key not in _CACHE:
+        _CACHE[key] = KlemsData(mod, path)
+    return _CACHE[key]
+
+
 class _Basis:
     def __init__(self, rings):
         self.lo = np.array([r[0] for r in rings])
@@ -136,9 +150,7 @@ class KlemsMaterial:
         if len(p.sargs) < 5 + off:
             raise fail(mod, f"needs {5 + off} or more string arguments")
         path = file_arg(mod, 0)
-        if path not in _CACHE:
-            _CACHE[path] = KlemsData(mod, path)
-        self.data = _CACHE[path]
+        self.data = _load(mod, path)
         self.mod = mod
         self.prog = cal_program(mod, file_arg(mod, 1))
         self.up = [self.prog.evaluator(e) for e in p.sargs[1 + off:4 + off]]
