@@ -123,3 +123,32 @@ def test_single_transmission_block_by_reciprocity(tmp_path, radiance, side):
     got = daylum_radiance(tmp_path, "s.rad", rays, samples=4)[0][:, 1]
     assert len(ref) >= 6 and np.all(ref > 0)
     assert np.all(np.abs(got / ref - 1) < 0.005), got / ref
+
+
+@pytest.mark.parametrize("basis", ["-h", "-q"])
+def test_half_and_quarter_bases_vs_rtrace(tmp_path, radiance, basis):
+    """bsdf2klems files on the Klems Half and Quarter bases (the basis is read from the
+    file): within 0.5 % of rtrace; the sun at theta 26, phi 0 is inside a patch of all three
+    bases."""
+    import os
+
+    from daylum.radiance_ref import radiance_dirs
+
+    old = os.environ.get("PATH", "")
+    os.environ["PATH"] = f"{radiance_dirs()[0]}{os.pathsep}{old}"
+    try:
+        xml = radiance("bsdf2klems", basis, "-n", "4", "+forward", "+backward", "-e",
+                       BSDF_FUNC, "bf", cwd=tmp_path)
+    finally:
+        os.environ["PATH"] = old
+    assert ("Klems Half" if basis == "-h" else "Klems Quarter") in xml
+    (tmp_path / "k.xml").write_text(xml)
+    t = np.radians(26.0)
+    sun = (f"void light solar 0 0 3 1000 1000 1000\n"
+           f"solar source sun 0 0 4 {np.sin(t):.12g} 0 {np.cos(t):.12g} 0.5\n")
+    write(tmp_path, {"s.rad": sun + "void BSDF m 6 0 k.xml 0 1 0 .\n0\n0\n" + POLY[+1]})
+    rays = _rays((0, 0, 1), seed=9, n=10)
+    ref = rtrace(radiance, tmp_path, "s.rad", rays, "-ss", "0", "-st", "1")[:, 1]
+    got = daylum_radiance(tmp_path, "s.rad", rays, samples=4)[0][:, 1]
+    assert np.all(ref > 0)
+    assert np.all(np.abs(got / ref - 1) < 0.005), got / ref
