@@ -215,6 +215,20 @@ class KlemsMaterial:
         c, _, _ = through(self, self.local(-D, x, y, z))
         return np.repeat(c[:, None], 3, axis=1)
 
+    def reflection_level(self, wl, vl) -> np.ndarray:
+        """Lambertian level (k,) of the reflection block used for wl, vl (0 on transmission
+        lanes): the block's least value, 0 below 0.01 / pi (rtrace's diffuse part, which
+        alone of the reflection takes a pattern's colour)."""
+        out = np.zeros(len(wl))
+        lf = wl[:, 2] > 0
+        vf = vl[:, 2] > 0
+        for name, sel in (("Reflection Back", lf & vf), ("Reflection Front", ~lf & ~vf)):
+            blk = self.data.blocks.get(name)
+            if blk is not None and np.any(sel):
+                lo = float(blk[0].min())
+                out[sel] = lo if lo > 0.01 / np.pi else 0.0
+        return out
+
     def value(self, wl, vl) -> np.ndarray:
         """BSDF (k,) for local light directions wl and view directions vl (both outward)."""
         out = np.zeros(len(wl))
@@ -267,6 +281,7 @@ class KlemsLobes:
         self.cd = np.zeros((k, 3))
         self.ctd = np.zeros((k, 3))
         self.cthru = np.zeros((k, 3))
+        self.col = col
         self.peak = np.full((k, len(OFFSETS)), -1, np.int64)
         self.fmin = np.zeros(k)
         self.q = np.zeros(k)
@@ -316,6 +331,7 @@ class KlemsLobes:
         up = cosi > 0
         acos = np.abs(cosi)
         f = np.zeros(len(L))
+        lamb = np.zeros(len(L))
         dens = np.zeros(len(L))
         wl = self._local(wi, L)
         vl = self._local(self.wo[L], L)
@@ -325,6 +341,7 @@ class KlemsLobes:
             if len(j) == 0:
                 continue
             f[j] = fm.value(wl[j], vl[j])
+            lamb[j] = fm.reflection_level(wl[j], vl[j])
             jp = j[self.pthru[L[j]] > 0]
             if len(jp):
                 jj = jp[in_peak(fm, wl[jp], vl[jp], self.peak[L[jp]])]
@@ -334,7 +351,11 @@ class KlemsLobes:
                 rows = (self.rows[0][L[jq]], self.rows[1][L[jq]])
                 dens[jq] = fm.patches().density(rows, wl[jq])
         fd = np.where(up[:, None], self.cd[L], self.ctd[L]) / np.pi
-        fc = (f[:, None] + fd) * (acos * ~self.hidden[L])[:, None]
+        # a pattern colours the transmission and the reflection's Lambertian level (rtrace)
+        refl = ((wl[:, 2] > 0) == (vl[:, 2] > 0))[:, None]
+        fm_ = np.where(refl, (f - lamb)[:, None] + lamb[:, None] * self.col[L],
+                       f[:, None] * self.col[L])
+        fc = (fm_ + fd) * (acos * ~self.hidden[L])[:, None]
         pdf = (1.0 - self.pthru[L]) * ((1.0 - q) * 0.5 / np.pi + q * dens) * acos
         return fc, pdf
 

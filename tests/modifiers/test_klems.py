@@ -152,3 +152,20 @@ def test_half_and_quarter_bases_vs_rtrace(tmp_path, radiance, basis):
     got = daylum_radiance(tmp_path, "s.rad", rays, samples=4)[0][:, 1]
     assert np.all(ref > 0)
     assert np.all(np.abs(got / ref - 1) < 0.005), got / ref
+
+
+@pytest.mark.parametrize("side", [+1, -1])
+def test_pattern_colours_transmission_and_lambertian_reflection(random_klems, radiance, side):
+    """A colorfunc (0.9 0.5 0.2) on a Klems BSDF: rtrace multiplies the transmission by it
+    and, of the reflection, only the Lambertian level (the block's least value); per
+    channel within 0.5 %."""
+    sun, _ = _sun((0, 0, 1), 37, side)
+    write(random_klems, {"p.rad": sun + "void colorfunc pat 4 0.9 0.5 0.2 . 0 0\n"
+                         "pat BSDF m 6 0 k.xml 0 1 0 .\n0\n0\n" + POLY[+1]})
+    rays = _rays((0, 0, 1), seed=11, n=8)
+    ref = rtrace(radiance, random_klems, "p.rad", rays, "-ss", "0", "-st", "1")
+    got = daylum_radiance(random_klems, "p.rad", rays, samples=4)[0]
+    assert np.all(ref > 0)
+    assert np.all(np.abs(got / ref - 1) < 0.005), got / ref
+    tr = (rays[:, 5] > 0) == (side > 0)                 # transmission rays
+    assert np.allclose(ref[tr] / ref[tr, 1:2], [1.8, 1.0, 0.4], rtol=1e-3)
