@@ -166,6 +166,8 @@ class KlemsMaterial:
         self.scatters_through = bool(any(b.startswith("Transmission") for b in
                                          self.data.blocks) or np.any(self.td > 0))
         self.color = np.ones(3)
+        #: shadow_pass is to be multiplied by the material's pattern colour (daylum.trace.shadow)
+        self.shadow_patterned = self.absdf     # (a thick BSDF passes them unaltered)
 
     def frame(self, P, D, Ng, T):
         """Local axes x, y, z (k, 3) with z = Ng and y along the up vector."""

@@ -74,6 +74,9 @@ def _func_pass(mats, m, f, D, N, P, t, T):
         sp = getattr(fm, "shadow_pass", None)
         if sp is not None:
             T[j] = sp(P[j], D[j], N[j], t[j])
+            if getattr(fm, "shadow_patterned", False) and mats.chains[int(mid)]:
+                n = np.where((dot(D[j], N[j]) < 0)[:, None], N[j], -N[j])
+                T[j] *= mats.chains[int(mid)].evaluate(P[j], D[j], n, t[j])
         elif getattr(fm, "type", "") == "BRTDfunc":
             T[j] = _brtd_pass(mats, int(mid), P[j], D[j], N[j], t[j])
 

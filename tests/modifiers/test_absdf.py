@@ -187,3 +187,29 @@ def test_bsdf_with_thickness_is_a_proxy_as_in_rtrace(tmp_path, radiance, thick, 
     assert abs(got[0] - ref[0]) <= 4 * np.hypot(gerr[0], rerr[0]) + 0.002 * ref[0]
     hidden = (thick > 0) == (side > 0)          # the sensor's rays reach the hidden side
     assert (got[0] / e_sun < 1.001) if hidden else (got[0] / e_sun > 1.2)
+
+
+def test_patterned_absdf_colours_the_through_part(tmp_path, radiance):
+    """A colorfunc (0.9 0.5 0.2) on a clear aBSDF: the shadow ray's through part takes the
+    pattern's colour (rtrace -ab 0), E = tau E_sun cos(theta) (0.9, 0.5, 0.2)."""
+    tau = 0.6
+    m = np.diag(tau / projected_solid_angles())
+    write_klems(tmp_path / "d.xml", {"Transmission Front": m, "Transmission Back": m})
+    c = patch_centres()[45]
+    mat = "void colorfunc pat 4 0.9 0.5 0.2 . 0 0\n" + ABSDF.format(xml="d.xml").replace(
+        "void aBSDF", "pat aBSDF")
+    write(tmp_path, {"s.rad": _sun(c) + mat + WINDOW})
+    sensor = [[0.3, -0.2, -1, 0, 0, 1]]
+    import daylum.scene
+    import daylum.trace
+
+    res = daylum.trace.irradiance(daylum.scene.load(tmp_path / "s.rad"), np.array(sensor,
+                                  float), samples=4, direct_only=True, workers=1)
+    oct_ = radiance("oconv", "s.rad", cwd=tmp_path, text=False)
+    (tmp_path / "scene.oct").write_bytes(oct_)
+    out = radiance("rtrace", "-h", "-I", "-ab", "0", "scene.oct", input="0.3 -0.2 -1 0 0 1\n",
+                   cwd=tmp_path)
+    ref = np.array(out.split()[:3], float)
+    want = tau * 1000 * OMEGA_SUN * c[2] * np.array([0.9, 0.5, 0.2])
+    assert np.allclose(res.rgb[0], want, rtol=0.002), (res.rgb[0], want)
+    assert np.allclose(ref, want, rtol=0.002), (ref, want)
