@@ -3,10 +3,11 @@
 Radiance adds the light of both redirections of a prism2 (each times its coefficient); a
 path tracer follows one, chosen with probability proportional to its coefficient, and
 carries the sum of the coefficients as its weight (unbiased, the same mean). Ordinary rays
-see DxA = DyA = DzA = 0 (``daylum.materials.prism``). The event is specular: after a diffuse
-or glossy event at a point its virtual sun lights, the path remembers the surface and
-redirection (state ``vm``, the virtual source key) so that the sun reached through it,
-already counted by that virtual source (``daylum.lights.virtual``), is not counted again.
+see DxA = DyA = DzA = 0 (``daylum.materials.prism``). The event is specular: right after a
+diffuse or glossy event the path remembers the surface, redirection and the side of the
+plane the diffuse point lies on (state ``vm``, ``daylum.lights.virtual.side_key``), so that a
+source reached through it (the sun or a local source), already counted by a virtual source
+usable on that side (``daylum.lights.virtual``), is not counted again.
 """
 
 from __future__ import annotations
@@ -48,17 +49,14 @@ def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, dims):
     newS["beta"][i] = S["beta"][i] * tot[:, None]
     newS["d"][i] = np.where(ok[:, None], d, S["d"][i])
     newS["o"][i] = offset_origins(H.P[i], H.N[i], H.eps[i], newS["d"][i])
-    # tagged only where a virtual sun of this surface and redirection lights the last diffuse
-    # point (S["prev"]): elsewhere the path alone carries the redirected sun
-    key = surf + k * nsurf
+    # one redirection after a diffuse/glossy event: tagged with the key of this surface,
+    # redirection and the side of its plane the diffuse point (S["prev"]) lies on; a virtual
+    # source (sun or local) usable on that side has that key and counts the light reached
+    # this way, elsewhere the path alone carries it
+    side = np.einsum("ij,ij->i", S["prev"][i] - H.P[i], H.N[i])
+    key = surf + k * nsurf + np.where(side > 0, 2 * nsurf, 0)
     single = ~S["delta"][i] & (S["vm"][i] == -1)
-    covered = np.zeros(len(i), bool)
-    for v in ctx.lights.virtual:
-        if v.prism is not None:
-            at = single & np.isin(key, v.keys)
-            if np.any(at):
-                covered[at] |= v.usable(S["prev"][i[at]])
-    newS["vm"][i] = np.where(single & covered, key, -2)
+    newS["vm"][i] = np.where(single, key, -2)
     newS["delta"][i] = True
     newS["prev"][i] = H.P[i]
     keep[i] = ok

@@ -6,6 +6,13 @@ straight one x' -> y); the shadow ray from x along the reflected direction must 
 mirror first, and from the mirror point the source. The light is counted here only: a
 scattered path reaching the source by that mirror right after a diffuse event adds nothing
 (``daylum.trace.emission.emitter_hits``), as in Radiance.
+
+Through a planar prism (``daylum.lights.virtual.PrismLocal``) the source is sampled from the
+pre-image x* of x under the rigid motion that makes the virtual source; the shadow ray from x
+must reach the prism, where the function (DxA.. aimed at the source) gives the direction in
+which a second ray must reach the source; its coefficient multiplies the light. A scattered
+path redirected by that prism right after a diffuse event on the side the virtual source
+lights adds nothing when it reaches the source (the prism's path tag, ``vm``).
 """
 
 from __future__ import annotations
@@ -13,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.geometry.hits import offset_origins
+from daylum.lights.virtual import PrismLocal
 from daylum.materials import kinds
 from daylum.trace.rng import uniform
 from daylum.trace.shadow import reach, transmit
@@ -46,6 +54,9 @@ def virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out) -> None:
         base = dimbase + 600 + 4 * (j if K <= ALL_PAIRS else 0)
         u1, u2 = _pair(keys, lanes, base, qmc)
         u3 = uniform(keys[lanes], base + 2)
+        if isinstance(v, PrismLocal):
+            _through_prism(ctx, v, src, lanes, inv_p, P, Ng, eps, (u1, u2, u3), evalf, out)
+            continue
         wr, dist, pdf, y, ny = src.sample(v.image(P[lanes]), u1, u2, u3)
         Le = local_emission(mats, src, wr, dist, y, ny)
         good = (pdf > 0) & np.any(Le > 0, axis=1) & v.usable(y)
@@ -73,3 +84,46 @@ def virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out) -> None:
         T2 = transmit(geom, mats, o2, wr, rem, np.zeros(len(lanes), bool),
                       np.full(len(lanes), src.surf), getattr(ctx, "anti_sub", None))
         np.add.at(out, lanes, c * T2)
+
+
+def _through_prism(ctx, v, src, lanes, inv_p, P, Ng, eps, u, evalf, out) -> None:
+    """Add the light of local source ``src`` through prism virtual source v (PrismLocal) at
+    the points P[lanes]: sampled from their pre-images, redirected where the shadow ray
+    meets the prism, found where the redirected ray meets the source."""
+    from daylum.trace.nee import local_emission, spot_factor
+
+    mats, geom = ctx.mats, ctx.geom
+    ws, dist, pdf, y, ny = src.sample(v.preimage(P[lanes]), *u)
+    wi = v.forward(ws)
+    good = (pdf > 0) & (np.einsum("ij,ij->i", ws, ny) < 0) & v.behind(P[lanes] + dist[:, None] * wi)
+    if not np.any(good):
+        return
+    lanes, wi, dist, pdf = lanes[good], wi[good], dist[good], pdf[good]
+    fc, _ = evalf(wi, lanes)
+    ok = np.any(fc > 0, axis=1)
+    if not np.any(ok):
+        return
+    lanes, wi, dist, pdf, fc = lanes[ok], wi[ok], dist[ok], pdf[ok], fc[ok]
+    org = offset_origins(P[lanes], Ng[lanes], eps[lanes], wi)
+    T1, Pm, Nm, hit = reach(geom, mats, org, wi, v.surfs)
+    if not np.any(hit):
+        return
+    lanes, wi, dist, pdf, fc, T1, Pm, Nm = (
+        a[hit] for a in (lanes, wi, dist, pdf, fc, T1, Pm, Nm))
+    coef, d2 = v.bounce(Pm, wi, Nm, np.einsum("ij,ij->i", Pm - P[lanes], wi))
+    ok = coef > 0
+    if not np.any(ok):
+        return
+    lanes, dist, pdf, fc, T1, Pm, Nm, coef, d2 = (
+        a[ok] for a in (lanes, dist, pdf, fc, T1, Pm, Nm, coef, d2))
+    o2 = offset_origins(Pm, Nm, geom.eps_at(Pm), d2)
+    T2, Y, NY, at = reach(geom, mats, o2, d2, src.surf)
+    if not np.any(at):
+        return
+    lanes, dist, pdf, fc, T1, T2, Pm, coef, d2, Y, NY = (
+        a[at] for a in (lanes, dist, pdf, fc, T1, T2, Pm, coef, d2, Y, NY))
+    Le = local_emission(mats, src, d2, np.linalg.norm(Y - Pm, axis=1), Y, NY)
+    if mats.kind[src.mat] == kinds.SPOT:
+        Le = Le * spot_factor(mats, src.mat, dist, src.flen)[:, None]
+    c = fc * Le * T1 * T2 * (coef * inv_p / pdf)[:, None]
+    np.add.at(out, lanes, c)
