@@ -12,7 +12,8 @@ surround covers less than 0.2 of the peak's projected solid angle, or when the p
 Lambertian level (the block's least value, taken as 0 below 0.01 / pi) is under 0.05 %. Then
 
     through transmittance  c = sum over the peak of (f - fmin) * omega
-    surround BTDF          s = mean over the surround of f, less fmin (>= 0)
+
+(rtrace also keeps a surround BTDF s = mean over the surround of f, less fmin; see below.)
 
 These are rtrace's rules for aBSDF (Radiance 6, m_bsdf semantics; checked in
 tests/modifiers/test_absdf.py). Shadow rays pass with c; every other ray continues straight
