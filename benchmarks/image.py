@@ -103,7 +103,7 @@ def _rpict(out: Path, size: int, *opts: str) -> float:
     return seconds
 
 
-def _daylum(out: Path, size: int, samples: int, aa: int = 2) -> float:
+def _daylum(out: Path, size: int, samples: int, aa: int = 2, cache: str = "") -> float:
     t0 = time.perf_counter()
     cmd = [
         sys.executable,
@@ -122,7 +122,7 @@ def _daylum(out: Path, size: int, samples: int, aa: int = 2) -> float:
         str(aa),
         "-o",
         str(out),
-    ]
+    ] + (["--cache", cache] if cache else [])
     subprocess.run(cmd, cwd=WORK, check=True)
     return time.perf_counter() - t0
 
@@ -131,7 +131,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=512)
     ap.add_argument("--ref-size", type=int, default=128)
-    ap.add_argument("--samples", default="2:1,4,16", help="runs: SAMPLES or SAMPLES:AA")
+    ap.add_argument("--samples", default="2:1,4,16,2:1:off",
+                    help="runs: SAMPLES, SAMPLES:AA or SAMPLES:AA:off (no irradiance cache)")
     ap.add_argument("--reuse", action="store_true", help="reuse pictures and times of a run")
     a = ap.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)
@@ -158,11 +159,16 @@ def main() -> None:
     t = timed(f"rpict {a.size}", out, lambda: _rpict(out, a.size, "-ab", "2"))
     rows.append(("rpict -ab 2", t, *_errors(_lum(out), ref)))
     for run in a.samples.split(","):
-        s, aa = (int(v) for v in (run.split(":") + ["2"])[:2])
-        out = WORK / f"daylum_{s}_{a.size}.hdr" if aa == 2 else WORK / f"daylum_{s}_aa{aa}.hdr"
-        name = f"daylum {s} {a.size}" + ("" if aa == 2 else f" aa{aa}")
-        t = timed(name, out, lambda o=out, s=s, aa=aa: _daylum(o, a.size, s, aa))
-        rows.append((f"daylum --samples {s} --aa {aa}", t, *_errors(_lum(out), ref)))
+        parts = run.split(":")
+        s, aa = int(parts[0]), int(parts[1]) if len(parts) > 1 else 2
+        cache = parts[2] if len(parts) > 2 else ""
+        tag = f"_{cache}" if cache else ""
+        out = WORK / (f"daylum_{s}_{a.size}{tag}.hdr" if aa == 2 else
+                      f"daylum_{s}_aa{aa}{tag}.hdr")
+        name = f"daylum {s} {a.size}" + ("" if aa == 2 else f" aa{aa}") + tag
+        t = timed(name, out, lambda o=out, s=s, aa=aa, c=cache: _daylum(o, a.size, s, aa, c))
+        rows.append((f"daylum --samples {s} --aa {aa}" + (f" --cache {cache}" if cache else ""),
+                     t, *_errors(_lum(out), ref)))
 
     base_t, base_rms, base_med, base_mean = rows[0][1:]
     print(f"office view {a.size} x {a.size}; errors against the reference, 16x16 blocks")

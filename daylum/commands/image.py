@@ -35,6 +35,11 @@ below E times the luminance (e.g. 0.02), or their rays reach --max-samples paths
 surface seen through it, on the side facing the viewer (illuminance lux = 179 * (0.265 R +
 0.670 G + 0.065 B)), as rpict -i does.
 
+Interreflection: paths end at the first plain diffuse surface they meet, where the direct
+light is sampled and the rest is interpolated from an irradiance cache (records traced with
+full paths where the view's rays land, as rpict's ambient cache; --cache-accuracy like
+-aa). --cache off traces every path in full (slower, no interpolation). See docs/image.md.
+
 --png FILE also writes a tone-mapped 8-bit preview (log-average luminance to mid grey,
 Reinhard compression, sRGB; see docs/image.md). --exposure M multiplies the stored values
 and records EXPOSURE=M in the header, as pfilt -e does (tools divide it out again).
@@ -118,6 +123,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--bounces", type=int, default=None, help="interreflections (-ab)")
     p.add_argument("--direct-only", action="store_true", help="no interreflection")
+    p.add_argument("--cache", choices=("auto", "on", "off"), default=None,
+                   help="irradiance cache for the interreflected light (default: on; off "
+                        "traces every path in full)")
+    p.add_argument("--cache-accuracy", "-aa", type=float, default=None, metavar="A",
+                   help="cache interpolation accuracy, like rpict -aa (default 0.3)")
     p.add_argument("--time-limit", type=float, default=None, help="seconds (0: none)")
     p.add_argument("--seed", type=int, default=1, help="random seed (1)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: every core)")
@@ -174,6 +184,8 @@ def run(args: argparse.Namespace) -> int:
         "time_limit": args.time_limit,
         "seed": args.seed,
         "workers": args.workers,
+        "cache": args.cache,
+        "cache_accuracy": args.cache_accuracy,
     }
     settings = {k: v for k, v in settings.items() if v is not None}
     result = render(

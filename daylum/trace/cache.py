@@ -93,6 +93,18 @@ def probe(ctx, rows: np.ndarray, idx: np.ndarray, seed: int, count: int = PROBES
     return np.column_stack([h.P[ok], Nf, h.t[ok]])
 
 
+def probe_rays(ctx, rows: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """Diffuse surface points (k, 7) first hit by rays rows[idx] (origin, unit direction):
+    x y z, nx ny nz facing the ray's origin, and the distance."""
+    geom = ctx.geom
+    h = geom.intersect(rows[idx, :3], rows[idx, 3:6])
+    ok = h.hit
+    ok[ok] = cacheable(ctx.mats, ctx.mats.surf_mat[h.surf[ok]])
+    d = rows[idx, 3:6][ok]
+    Nf = h.N[ok] * np.where(dot(d, h.N[ok]) < 0, 1.0, -1.0)[:, None]
+    return np.column_stack([h.P[ok], Nf, h.t[ok]])
+
+
 def radius(ctx, rows: np.ndarray, idx: np.ndarray, seed: int) -> np.ndarray:
     """Harmonic mean distance (len(idx),) from record points rows[idx] to the surfaces
     around them (inf if every ray escapes)."""
@@ -184,9 +196,11 @@ class IrradianceCache:
         return np.einsum("qk,qkc->qc", w, self.E[rec])
 
 
-def build(runner, sensors: np.ndarray, settings, nworkers) -> IrradianceCache | None:
-    """Place the records for these sensors and trace them (through ``runner``, whose tasks
-    read ``runner.settings``). Returns None when the sensors see no diffuse surface."""
+def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False
+          ) -> IrradianceCache | None:
+    """Place the records for these sensors (n, 6) (or, with ``rays``, camera rays: origin and
+    unit direction) and trace them through ``runner``, whose tasks read ``runner.settings``.
+    Returns None when nothing diffuse is seen."""
     from dataclasses import replace
 
     from daylum.trace.grid import _chunks, _passes
@@ -197,11 +211,15 @@ def build(runner, sensors: np.ndarray, settings, nworkers) -> IrradianceCache | 
     def staged(kind, **kw):
         return replace(settings, stage=Stage(kind), **kw)
 
-    count = int(np.clip(-(-PROBE_TOTAL // len(sensors)), PROBES, PROBE_MAX))
-    runner.settings = replace(settings, stage=Stage("probe", probes=count))
+    if rays:
+        runner.settings = staged("probe_rays")
+    else:
+        count = int(np.clip(-(-PROBE_TOTAL // len(sensors)), PROBES, PROBE_MAX))
+        runner.settings = replace(settings, stage=Stage("probe", probes=count))
     found = runner.run(sensors, [(c, np.zeros(1, int)) for c in chunks(len(sensors))])
     pts = np.concatenate(list(found)) if len(found) else np.zeros((0, 7))
     if len(pts) == 0:
+        runner.settings = settings
         return None
     cell = CELL * float(np.median(pts[:, 6]))
     rec_rows = np.zeros((0, 6))

@@ -239,14 +239,23 @@ def render(
             # aft clipping: what lies beyond the aft plane renders black, as in rpict
             valid = valid & _within_aft(scene, org, dirs, tmax, valid)
             tmax = np.full_like(tmax, np.inf)
-        rgb_v, se_v, n_v = _radiance_chunks(
-            scene, org[valid], dirs[valid], tmax[valid], settings, progress
-        )
-        idx = np.flatnonzero(valid)
-        if float(settings.get("target_error") or 0) > 0:
-            rgb_v, se_v, n_v = _refine(
-                scene, org, dirs, tmax, idx, rgb_v, se_v, n_v, k, npix, settings, t0
+        # the irradiance cache of the interreflected light, shared by every chunk (forked
+        # workers inherit it); see daylum.trace.cache
+        _CACHE["irr"] = (_image_cache(scene, org[valid], dirs[valid], settings)
+                         if getattr(radiance_fn, "__module__", "") == "daylum.trace" else None)
+        try:
+            rgb_v, se_v, n_v = _radiance_chunks(
+                scene, org[valid], dirs[valid], tmax[valid], settings, progress
             )
+            idx = np.flatnonzero(valid)
+            if float(settings.get("target_error") or 0) > 0:
+                rgb_v, se_v, n_v = _refine(
+                    scene, org, dirs, tmax, idx, rgb_v, se_v, n_v, k, npix, settings, t0
+                )
+        finally:
+            records = len(_CACHE["irr"]) if _CACHE.get("irr") is not None else 0
+            _CACHE.clear()
+        settings = dict(settings, cache_records=records)
     nsamp = np.zeros(org.shape[0], dtype=np.int64)
     nsamp[idx] = n_v
     rgb[idx] = rgb_v
@@ -265,6 +274,18 @@ def render(
 
 
 _LUMW = np.array([0.265, 0.670, 0.065])
+_CACHE: dict = {}
+
+
+def _image_cache(scene, org, dirs, settings):
+    """The irradiance cache for these camera rays, or None (``cache`` "off", direct only,
+    a tracer without one)."""
+    try:
+        from daylum.trace.grid import image_cache
+    except ImportError:
+        return None
+    keys = ("bounces", "direct_only", "seed", "workers", "cache", "cache_accuracy")
+    return image_cache(scene, org, dirs, **{k: settings[k] for k in keys if k in settings})
 
 
 def _refine(scene, org, dirs, tmax, idx, rgb_v, se_v, n_v, k, npix, settings, t0):
@@ -377,6 +398,8 @@ def _trace_chunk(task):
         kw["ctx"] = _WORKER["ctx"]
     if np.isfinite(tmax).any():
         kw["tmax"] = tmax
+    if _CACHE.get("irr") is not None:
+        kw["irr_cache"] = _CACHE["irr"]
     res = trace.radiance(_WORKER["scene"], org, dirs, **kw)
     samples = getattr(res, "samples", None)
     samples = np.full(len(org), settings["samples"]) if samples is None else samples

@@ -35,11 +35,13 @@ def _sensor_chunk(ctx, sensors, idx, passes, settings):
     from daylum.trace.rng import lane_keys
 
     stage = settings.stage
-    if stage is not None and stage.kind in ("probe", "radius"):
+    if stage is not None and stage.kind in ("probe", "probe_rays", "radius"):
         from daylum.trace import cache
 
         if stage.kind == "probe":
             return cache.probe(ctx, sensors, idx, settings.seed, stage.probes)
+        if stage.kind == "probe_rays":
+            return cache.probe_rays(ctx, sensors, idx)
         return cache.radius(ctx, sensors, idx, settings.seed)
     b = settings.batch
     ns, npass = len(idx), len(passes)
@@ -302,11 +304,12 @@ def _passes(runner, rows, settings, nworkers, progress=None, t0=None) -> _Acc:
     return acc.finish(settings.batch, stage.cache if stage is not None else None)
 
 
-def radiance(scene, org, dirs, ctx=None, tmax=None, **kw) -> RadianceResult:
+def radiance(scene, org, dirs, ctx=None, tmax=None, irr_cache=None, **kw) -> RadianceResult:
     """Radiance along rays (org, dirs (n, 3)): ``samples`` paths per ray in passes.
 
     tmax : optional (n,) distance limit of the first segment (rpict's aft clipping plane):
-    a ray with nothing closer than tmax is black.
+    a ray with nothing closer than tmax is black. irr_cache : an IrradianceCache
+    (``image_cache``) at which paths end at their first plain diffuse hit.
     """
     from daylum.trace.integrator import Context, trace_rays
     from daylum.trace.rng import lane_keys
@@ -334,7 +337,7 @@ def radiance(scene, org, dirs, ctx=None, tmax=None, **kw) -> RadianceResult:
             ji = np.tile(np.arange(per_pass), len(idx))
             keys = lane_keys(settings.seed, si, np.full(len(si), p), ji)
             tm = None if tmax is None else np.broadcast_to(np.asarray(tmax, float), (n,))[si]
-            est = trace_rays(ctx, org[si], dirs[si], keys, settings, tmax=tm)
+            est = trace_rays(ctx, org[si], dirs[si], keys, settings, tmax=tm, cache=irr_cache)
             acc[idx] = est.reshape(len(idx), per_pass, 3).mean(axis=1)
         sums += acc
         sq += acc**2
@@ -343,3 +346,26 @@ def radiance(scene, org, dirs, ctx=None, tmax=None, **kw) -> RadianceResult:
     return RadianceResult(rgb=mean, rgb_stderr=np.sqrt(var / max(npass - 1, 1)),
                           samples=np.full(n, npass * per_pass), seconds=time.perf_counter() - t0,
                           settings=settings.as_dict())
+
+
+#: camera rays that probe the surfaces for the records of an image's cache (at most)
+IMAGE_PROBES = 20000
+
+
+def image_cache(scene, org, dirs, **kw):
+    """An irradiance cache (``daylum.trace.cache``) for camera rays org, dirs (n, 3): records
+    where (up to IMAGE_PROBES evenly spread) rays first meet a plain diffuse surface. None
+    when the settings leave it out (``cache`` off, direct only) or nothing diffuse is seen."""
+    from daylum.trace import cache
+
+    settings = make_settings(**kw)
+    if settings.direct_only or settings.bounces < 1 or settings.cache == "off":
+        return None
+    every = max(1, len(org) // IMAGE_PROBES)
+    rows = np.column_stack([org, dirs])[::every]
+    runner = _Runner(scene, settings)
+    try:
+        return cache.build(runner, np.ascontiguousarray(rows, float), settings,
+                           getattr(runner, "nworkers", settings.nworkers), rays=True)
+    finally:
+        runner.close()

@@ -173,10 +173,11 @@ def _towards_diffusers(diff, P, N, u1, u2, u3):
     return d, cos, pd, w0, evalf
 
 
-def trace_rays(ctx: Context, org, dirs, keys, settings, tmax=None) -> np.ndarray:
+def trace_rays(ctx: Context, org, dirs, keys, settings, tmax=None, cache=None) -> np.ndarray:
     """One radiance estimate (n, 3) W/sr/m^2 per camera ray (org, unit dirs (n, 3)).
 
-    tmax : optional (n,) limit of the first segment; beyond it a ray is black.
+    tmax : optional (n,) limit of the first segment; beyond it a ray is black. cache : an
+    IrradianceCache at which paths end at their first plain diffuse hit.
     """
     n = len(org)
     out = np.zeros((n, 3))
@@ -188,7 +189,15 @@ def trace_rays(ctx: Context, org, dirs, keys, settings, tmax=None) -> np.ndarray
         "key": keys, "primary": np.ones(n, bool), "beta0": np.ones(n), "vm": np.full(n, -2),
         "anti": np.full(n, -1),
     }
-    _run(ctx, S, out, settings, tmax)
+    if cache is None:
+        _run(ctx, S, out, settings, tmax)
+        return out
+    S["gather"] = np.ones(n, bool)
+    ctx.cache, ctx.cache_log = cache, None
+    try:
+        _run(ctx, S, out, settings, tmax)
+    finally:
+        ctx.cache = None
     return out
 
 
@@ -462,8 +471,13 @@ def _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out, want, mm):
     if len(j) == 0:
         return done
     rec, w = rec[ok], w[ok]
-    sub = _NoMIS(lob, j)
-    c = _nee_dims(ctx, H, i[j], Ng[j], keys[j], seg[j], sub, False, S["anti"][i[j]])
+    c = np.zeros((len(j), 3))
+    prim = S["primary"][i[j]]
+    for fl in (True, False):  # camera hits sample every source, as without the cache
+        s_ = np.flatnonzero(prim == fl)
+        if len(s_):
+            c[s_] = _nee_dims(ctx, H, i[j[s_]], Ng[j[s_]], keys[j[s_]], seg[j[s_]],
+                              _NoMIS(lob, j[s_]), fl, S["anti"][i[j[s_]]])
     rho = beta[j] * lob.cd[j] / np.pi
     Er = cache.value(rec, w)
     np.add.at(out, lane[j], beta[j] * c + rho * Er)

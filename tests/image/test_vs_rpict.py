@@ -9,6 +9,8 @@ own noise (1.5 % on the mean, 4 % per region).
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -92,7 +94,24 @@ def _compare(radiance, room, extra, samples=96):
 
 
 def test_radiance_picture_matches_rpict(radiance, room):
-    _compare(radiance, room, [])
+    """With the irradiance cache (the default: paths end at the first diffuse hit, the
+    interreflected light interpolated from records)."""
+    img = _compare(radiance, room, [])
+    assert img.settings["cache_records"] > 50
+
+
+def test_picture_without_cache_matches_rpict(radiance, room, monkeypatch):
+    """--cache off: every path traced in full."""
+    import daylum.trace.camera as cam
+
+    real = cam.render
+
+    def render_off(*a, **kw):
+        return real(*a, cache="off", **kw)
+
+    monkeypatch.setattr(sys.modules[__name__], "render", render_off)
+    img = _compare(radiance, room, [])
+    assert img.settings["cache_records"] == 0
 
 
 def test_irradiance_picture_matches_rpict_i(radiance, room):
@@ -178,15 +197,15 @@ def test_target_error_reaches_target(room):
     scene = daylum.load(room / "room.rad")
     view = _view()
     img = render(
-        scene, view, 12, 10, samples=8, target_error=0.02, max_samples=256, seed=2, workers=1
+        scene, view, 12, 10, samples=8, target_error=0.01, max_samples=256, seed=2, workers=1
     )
     lum, se = img.rgb @ LUM, img.rgb_stderr @ LUM
     capped = img.samples >= 4 * 256 // 2  # 4 rays per pixel; the next round would pass 256
     assert (~capped).any() and img.samples.max() > img.samples.min()
-    assert np.all((se <= 0.02 * lum * 1.0001) | capped)
+    assert np.all((se <= 0.01 * lum * 1.0001) | capped)
     base = render(scene, view, 12, 10, samples=8, seed=2, workers=1)
     assert np.all(img.samples >= base.samples)
-    assert np.median(base.rgb_stderr @ LUM / (base.rgb @ LUM)) > 0.02
+    assert np.median(base.rgb_stderr @ LUM / (base.rgb @ LUM)) > 0.01
 
 
 def test_shipped_electric_office_matches_rpict(radiance, tmp_path):
