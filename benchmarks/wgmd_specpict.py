@@ -16,12 +16,12 @@ Run: python benchmarks/wgmd_specpict.py [N]
 from __future__ import annotations
 
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
-from daylum.radiance_ref import run_radiance
+sys.path.insert(0, str(Path(__file__).parent))
+from ray_timing import time_daylum, time_rtrace  # noqa: E402
 
 WORK = Path(__file__).parent / "_work" / "wgmd_specpict"
 SUN = "void light solar 0 0 3 1000 1000 1000\nsolar source sun 0 0 4 0.3 0.2 1 0.5\n"
@@ -56,36 +56,6 @@ def rays(n: int) -> np.ndarray:
     return np.column_stack([xy, np.full(n, 5.0), d])
 
 
-def time_daylum(name: str, r: np.ndarray) -> float:
-    import daylum.scene
-    import daylum.trace
-    from daylum.trace.integrator import Context
-
-    sc = daylum.scene.load(WORK / f"{name.replace(' ', '_')}.rad")
-    ctx = Context(sc)
-    daylum.trace.radiance(sc, r[:1000, :3], r[:1000, 3:], ctx=ctx, samples=1,
-                          direct_only=True)
-    best = np.inf
-    for _ in range(3):
-        t = time.perf_counter()
-        daylum.trace.radiance(sc, r[:, :3], r[:, 3:], ctx=ctx, samples=1, direct_only=True)
-        best = min(best, time.perf_counter() - t)
-    return best
-
-
-def time_rtrace(name: str, r: np.ndarray) -> float:
-    f = name.replace(" ", "_")
-    (WORK / f"{f}.oct").write_bytes(run_radiance("oconv", f"{f}.rad", cwd=WORK, text=False))
-    data = r.astype(np.float64).tobytes()
-    best = np.inf
-    for _ in range(3):
-        t = time.perf_counter()
-        run_radiance("rtrace", "-h", "-fdd", "-ab", "0", "-dj", "0", f"{f}.oct",
-                     input=data, cwd=WORK, text=False)
-        best = min(best, time.perf_counter() - t)
-    return best
-
-
 def main(n: int) -> None:
     WORK.mkdir(parents=True, exist_ok=True)
     (WORK / "w.cal").write_text(CAL)
@@ -93,7 +63,7 @@ def main(n: int) -> None:
     for name, text in SCENES.items():
         (WORK / f"{name.replace(' ', '_')}.rad").write_text(text)
     r = rays(n)
-    res = {name: (time_daylum(name, r) / n * 1e6, time_rtrace(name, r) / n * 1e6)
+    res = {name: (time_daylum(WORK, name, r) / n * 1e6, time_rtrace(WORK, name, r) / n * 1e6)
            for name in SCENES}
     print(f"{n} rays per scene, direct light only, best of 3")
     print(f"{'scene':16s} {'daylum us/ray':>14s} {'rtrace us/ray':>14s} {'daylum/rtrace':>14s}")
