@@ -122,13 +122,9 @@ def decode_spectral_picture(data: bytes, file: str = "<picture>") -> SpectralPic
 
 def read_spectral_picture(path: str | os.PathLike) -> SpectralPicture:
     """Read a hyperspectral picture (see the module docstring)."""
-    path = os.fspath(path)
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read()
-    except OSError as err:
-        raise DataError(f"cannot read picture: {err.strerror}", path) from None
-    return decode_spectral_picture(data, path)
+    from daylum.picture.picture import picture_bytes
+
+    return decode_spectral_picture(picture_bytes(path), os.fspath(path))
 
 
 def encode_spectral_picture(values: np.ndarray, splits=(780, 588, 480, 380),

@@ -98,15 +98,18 @@ def decode_picture(data: bytes, file: str = "<picture>") -> Picture:
     return Picture(_to_standard(values, res), header, res)
 
 
-def read_picture(path: str | os.PathLike) -> Picture:
-    """Read a Radiance picture (RGBE or XYZE, any orientation, any scanline encoding)."""
-    path = os.fspath(path)
+def picture_bytes(path: str | os.PathLike) -> bytes:
+    """The bytes of a picture file; a DataError naming the file if it cannot be read."""
     try:
         with open(path, "rb") as f:
-            data = f.read()
+            return f.read()
     except OSError as err:
-        raise DataError(f"cannot read picture: {err.strerror}", path) from None
-    return decode_picture(data, path)
+        raise DataError(f"cannot read picture: {err.strerror}", os.fspath(path)) from None
+
+
+def read_picture(path: str | os.PathLike) -> Picture:
+    """Read a Radiance picture (RGBE or XYZE, any orientation, any scanline encoding)."""
+    return decode_picture(picture_bytes(path), os.fspath(path))
 
 
 def _default_software() -> str:
