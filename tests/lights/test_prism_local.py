@@ -204,3 +204,22 @@ def test_mirror_like_prism1_gives_a_mirror_image(tmp_path):
     exact = 0.8 * L * np.pi * (r / dist) ** 2 * np.einsum("ij,ij->i", d, n) / dist
     lux, _ = daylum_lux(p, pts, samples=256, direct_only=True)
     assert np.allclose(lux, exact, rtol=2e-3)
+
+
+@pytest.mark.radiance
+def test_spotlight_through_prism1(tmp_path, radiance):
+    """A spotlight (25 degree cone aimed at the panel's centre, focal distance 1 m) through
+    the prism1 panel: rtrace -ab 0 agrees within 1 % (the focal rule's distance: daylum
+    measures it to the sampled point of the bulb, rtrace to its centre, -0.6 % for a direct
+    spotlight too); ceiling points whose light leaves the bulb outside the cone are dark
+    in both."""
+    aim = (C - S) / np.linalg.norm(C - S)
+    spot = BULB.replace(f"void light bulb\n0\n0\n3 {L_BULB} {L_BULB} {L_BULB}",
+                        "void spotlight bulb\n0\n0\n7 1000 1000 1000 25 {:.9g} {:.9g} {:.9g}"
+                        .format(*aim))
+    p = _room(tmp_path, _prism1(E_UP), REDIRECT_CAL, "spot.rad", spot)
+    pts = CEILING + [[1.0, 0.5, 2.99, 0, 0, -1], [3, 2.5, 2.99, 0, 0, -1]]
+    lux, _ = daylum_lux(p, pts, samples=64, direct_only=True)
+    ref = rtrace_lux(radiance, p, pts, "-ab", "0")
+    assert np.all(ref[:4] > 10) and np.all(ref[4:] == 0)
+    assert np.allclose(lux, ref, rtol=0.01, atol=1e-9)
