@@ -94,17 +94,23 @@ def _agree(ours, err, ref, rel):
     return np.all(np.abs(ours - ref) <= 3 * err + rel * np.abs(ref) + 1e-6)
 
 
-def _prism1(e, coef=0.9):
-    return (f"void prism1 panel_mat\n5 coef dx dy dz redirect.cal\n0\n"
-            f"4 {e[0]:.9g} {e[1]:.9g} {e[2]:.9g} {coef}\n")
+def _prism1(e, coef=0.9, xform=""):
+    """prism1 with REDIRECT_CAL: e (world) given in the function's coordinates (xform)."""
+    if xform:  # -rz 90: the function's x axis is the world's y axis
+        e = np.array([e[1], -e[0], e[2]])
+    return (f"void prism1 panel_mat\n{5 + len(xform.split())} coef dx dy dz redirect.cal"
+            f"{xform}\n0\n4 {e[0]:.9g} {e[1]:.9g} {e[2]:.9g} {coef}\n")
 
 
 @pytest.mark.radiance
-def test_prism1_panel_redirects_a_sphere_light_onto_the_ceiling(tmp_path, radiance):
+@pytest.mark.parametrize("xform", ["", " -rz 90"])
+def test_prism1_panel_redirects_a_sphere_light_onto_the_ceiling(tmp_path, radiance, xform):
     """Ceiling points see the light's virtual source V (about (2, -1.5, 1.63)) through the
     panel: E = 0.9 |Rdot| L omega cos (closed form, omega the light's own cone at |V - x|);
-    rtrace -ab 0 (virtual sources only) agrees with the same closed form."""
-    p = _room(tmp_path, _prism1(E_UP), REDIRECT_CAL, "bulb.rad")
+    rtrace -ab 0 (virtual sources only) agrees with the same closed form. With the
+    function's transform -rz 90 the same world direction is given in its own coordinates
+    (DxA.. aimed at the light are turned into them too): the same answers."""
+    p = _room(tmp_path, _prism1(E_UP, xform=xform), REDIRECT_CAL, "bulb.rad")
     exact = _sphere_exact(CEILING, _virtual(E_UP), lambda rd: 0.9 * rd)
     lux, _ = daylum_lux(p, CEILING, samples=64, direct_only=True)
     ref = rtrace_lux(radiance, p, CEILING, "-ab", "0")
