@@ -170,8 +170,9 @@ def find_virtual_suns(geom, mats, distant) -> list[VirtualSun]:
     return _merged(out)
 
 
-#: at most this many (mirror or prism redirection, local source) pairs get virtual sources
-#: (else none: scattered rays alone carry local light through mirrors and prisms)
+#: at most this many (mirror, local source) pairs, and as many (prism redirection, local
+#: source) pairs, get virtual sources (else none of that kind: scattered rays alone carry
+#: the local light through those mirrors or prisms)
 MAX_VIRTUAL_LOCAL = 256
 _LOCAL_KINDS = (kinds.LIGHT, kinds.SPOT, kinds.ILLUM)
 
@@ -250,11 +251,11 @@ class PrismLocal:
         self.e = np.asarray(e, float)
         self.virtual = self.point - dist * abs(r / q) * self.e
         H = np.eye(3) - 2 * np.outer(n, n) if r * q < 0 else np.eye(3)
+        a, b = H @ rdir, self.e
         if flat is not None:
             g = (abs(r / q) * self.e - rdir) / r
-            a, b = H @ flat, flat + g * (n @ flat)
-        else:
-            a, b = H @ rdir, self.e
+            if np.linalg.norm(flat + g * (n @ flat)) > 1e-9:
+                a, b = H @ flat, flat + g * (n @ flat)
         self.Q = _rotation(a, b) @ H
         self.key = side_key(gs.index, k, nsurf, self.side)
         self.prism = prism
@@ -373,7 +374,7 @@ def find_virtual_locals(geom, mats, local) -> list:
     ring) and for every local source and redirection of a planar prism."""
     if not local:
         return []
-    out = []
+    mirrors, through = [], []
     nsurf = len(geom.surfaces)
     prisms = getattr(mats, "prisms", {})
     for gs, m in zip(geom.surfaces, mats.surf_mat):
@@ -387,10 +388,12 @@ def find_virtual_locals(geom, mats, local) -> list:
             if mats.kind[src.mat] not in _LOCAL_KINDS or src.surf == gs.index:
                 continue
             if kind == kinds.PRISM:
-                out += prism_locals(gs, int(m), prisms[int(m)], i, src, nsurf, frame)
+                through += prism_locals(gs, int(m), prisms[int(m)], i, src, nsurf, frame)
                 continue
             pts, r = _source_extent(src)
             if np.max((pts - p0) @ n) + r > 0:
-                out.append(VirtualLocal(gs, int(m), i))
-    out = _merged(out)
-    return out if len(out) <= MAX_VIRTUAL_LOCAL else []
+                mirrors.append(VirtualLocal(gs, int(m), i))
+    out = []
+    for group in (_merged(mirrors), _merged(through)):  # the limit applies to each kind
+        out += group if len(group) <= MAX_VIRTUAL_LOCAL else []
+    return out
