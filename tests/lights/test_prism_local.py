@@ -120,11 +120,13 @@ def test_prism1_panel_redirects_a_sphere_light_onto_the_ceiling(tmp_path, radian
 
 
 @pytest.mark.radiance
-def test_prism1_panel_redirects_a_polygon_light(tmp_path, radiance):
-    """A 0.2 m square light facing the panel, redirected onto the ceiling: rtrace -ab 0 and
-    daylum agree within 1 % (rtrace treats the virtual tile as a point-like source of the
-    tile's area whose normal the redirection turns; daylum samples the moved tile)."""
-    p = _room(tmp_path, _prism1(E_UP), REDIRECT_CAL, "tile.rad", TILE)
+@pytest.mark.parametrize("kind", ["light", "illum"])
+def test_prism1_panel_redirects_a_polygon_light(tmp_path, radiance, kind):
+    """A 0.2 m square light (or illum) facing the panel, redirected onto the ceiling: rtrace
+    -ab 0 and daylum agree within 1 % (rtrace treats the virtual tile as a point-like source
+    of the tile's area whose normal the redirection turns; daylum samples the moved tile)."""
+    tile = TILE.replace("void light lamp", f"void {kind} lamp")
+    p = _room(tmp_path, _prism1(E_UP), REDIRECT_CAL, "tile.rad", tile)
     lux, err = daylum_lux(p, CEILING, samples=64, direct_only=True)
     ref = rtrace_lux(radiance, p, CEILING, "-ab", "0")
     assert np.all(ref > 50)
