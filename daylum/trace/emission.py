@@ -119,7 +119,8 @@ def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
         w[i] = np.where(pl > 0, mis(pb, pl), 1.0)
         # spotlights are counted by next-event estimation alone
         w[i] = np.where(k[i] == kinds.SPOT, 0.0, w[i])
-    # a source seen in one mirror after a diffuse event is counted by its virtual source
+    # a source seen in one mirror or through one prism right after a diffuse event is counted
+    # by its virtual source (a prism's only on the side of its plane that source lights)
     for v in getattr(lights, "virtual_local", ()):
         w = np.where(S["delta"] & np.isin(S["vm"], v.keys) & (src == v.src), 0.0, w)
     w = np.where(count, w, 0.0)

@@ -183,7 +183,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
             T2 = transmit(ctx.geom, mats, o2, wr[good], np.full(good.sum(), np.inf),
                           np.zeros(good.sum(), bool))
             np.add.at(out, lanes[good], c[good] * T2)
-    if getattr(lights, "virtual_local", None):  # local sources seen in planar mirrors
+    if getattr(lights, "virtual_local", None):  # local sources in planar mirrors, prisms
         from daylum.trace.virtual_local import virtual_local_nee
 
         virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out)
