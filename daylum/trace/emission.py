@@ -49,6 +49,10 @@ def distant_hits(ctx, S: dict, out: np.ndarray) -> None:
         # the sun seen in one mirror or through one prism (after a diffuse event) is counted
         # by its virtual source
         vm = S["vm"]
+        if len(ctx.lights.virtual):
+            from daylum.lights.virtual_prism import cover_base
+
+            vm = np.where(vm >= 0, vm % cover_base(len(ctx.geom.surfaces)), vm)
         for v in ctx.lights.virtual:
             w = np.where(light & delta & np.isin(vm, v.keys) & (src == v.sun), 0.0, w)
     glow = has & (kind == kinds.GLOW)
@@ -119,10 +123,17 @@ def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
         w[i] = np.where(pl > 0, mis(pb, pl), 1.0)
         # spotlights are counted by next-event estimation alone
         w[i] = np.where(k[i] == kinds.SPOT, 0.0, w[i])
-    # a source seen in one mirror or through one prism right after a diffuse event is counted
-    # by its virtual source (a prism's only on the side of its plane that source lights)
-    for v in getattr(lights, "virtual_local", ()):
-        w = np.where(S["delta"] & np.isin(S["vm"], v.keys) & (src == v.src), 0.0, w)
+    # a source seen in one mirror, or through one prism in a direction that points into its
+    # virtual source, right after a diffuse event is counted by that virtual source
+    vl = getattr(lights, "virtual_local", ())
+    if vl:
+        from daylum.lights.virtual_prism import PrismLocal, cover_base
+
+        vm = S["vm"]
+        cover = np.where(vm >= 0, vm // cover_base(len(ctx.geom.surfaces)) - 1, -1)
+        for j, v in enumerate(vl):
+            hit = cover == j if isinstance(v, PrismLocal) else np.isin(vm, v.keys)
+            w = np.where(S["delta"] & hit & (src == v.src), 0.0, w)
     w = np.where(count, w, 0.0)
     sel = np.flatnonzero(w > 0)
     if len(sel) == 0:

@@ -5,9 +5,10 @@ path tracer follows one, chosen with probability proportional to its coefficient
 carries the sum of the coefficients as its weight (unbiased, the same mean). Ordinary rays
 see DxA = DyA = DzA = 0 (``daylum.materials.prism``). The event is specular: right after a
 diffuse or glossy event the path remembers the surface, redirection and the side of the
-plane the diffuse point lies on (state ``vm``, ``daylum.lights.virtual.side_key``), so that a
-source reached through it (the sun or a local source), already counted by a virtual source
-usable on that side (``daylum.lights.virtual``), is not counted again.
+plane the diffuse point lies on (state ``vm``, ``daylum.lights.virtual.side_key``), so that
+the sun reached through it, already counted by a virtual sun usable on that side
+(``daylum.lights.virtual``), is not counted again; and likewise a local source when the
+arriving direction points into its virtual source (``daylum.lights.virtual_prism``).
 """
 
 from __future__ import annotations
@@ -50,13 +51,22 @@ def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, dims):
     newS["d"][i] = np.where(ok[:, None], d, S["d"][i])
     newS["o"][i] = offset_origins(H.P[i], H.N[i], H.eps[i], newS["d"][i])
     # one redirection after a diffuse/glossy event: tagged with the key of this surface,
-    # redirection and the side of its plane the diffuse point (S["prev"]) lies on; a virtual
-    # source (sun or local) usable on that side has that key and counts the light reached
-    # this way, elsewhere the path alone carries it
+    # redirection and the side of its plane the diffuse point (S["prev"]) lies on (a virtual
+    # sun usable on that side has that key and counts the sun reached this way), and with
+    # the number of a local source's virtual source the arriving direction points into
+    # (which counts that source reached this way); elsewhere the path alone carries it
     side = np.einsum("ij,ij->i", S["prev"][i] - H.P[i], H.N[i])
     key = surf + k * nsurf + np.where(side > 0, 2 * nsurf, 0)
     single = ~S["delta"][i] & (S["vm"][i] == -1)
-    newS["vm"][i] = np.where(single, key, -2)
+    tag = np.full(len(i), -2)
+    if np.any(single):
+        js = np.flatnonzero(single)
+        tag[js] = key[js]
+        if getattr(ctx.lights, "virtual_local", None):
+            from daylum.lights.virtual_prism import path_tag
+
+            tag[js] = path_tag(ctx, S["prev"][i[js]], S["d"][i[js]], key[js])
+    newS["vm"][i] = tag
     newS["delta"][i] = True
     newS["prev"][i] = H.P[i]
     keep[i] = ok

@@ -7,12 +7,13 @@ mirror first, and from the mirror point the source. The light is counted here on
 scattered path reaching the source by that mirror right after a diffuse event adds nothing
 (``daylum.trace.emission.emitter_hits``), as in Radiance.
 
-Through a planar prism (``daylum.lights.virtual.PrismLocal``) the source is sampled from the
-pre-image x* of x under the rigid motion that makes the virtual source; the shadow ray from x
-must reach the prism, where the function (DxA.. aimed at the source) gives the direction in
-which a second ray must reach the source; its coefficient multiplies the light. A scattered
-path redirected by that prism right after a diffuse event on the side the virtual source
-lights adds nothing when it reaches the source (the prism's path tag, ``vm``).
+Through a planar prism (``daylum.lights.virtual_prism.PrismLocal``) the source is sampled
+from the pre-image x* of x under the rigid motion that makes the virtual source; the shadow
+ray from x must reach the prism, where the function (DxA.. aimed at the source) gives the
+direction in which a second ray must reach the source; its coefficient multiplies the light.
+A scattered path redirected by that prism right after a diffuse event, in a direction that
+points into the virtual source, adds nothing when it reaches the source (its tag ``vm``,
+``daylum.lights.virtual_prism.path_tag``); other paths through the prism keep their light.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.geometry.hits import offset_origins
-from daylum.lights.virtual import PrismLocal
+from daylum.lights.virtual_prism import PrismLocal
 from daylum.materials import kinds
 from daylum.trace.rng import uniform
 from daylum.trace.shadow import reach, transmit

@@ -231,3 +231,39 @@ def test_spotlight_through_prism1(tmp_path, radiance):
     ref = rtrace_lux(radiance, p, pts, "-ab", "0")
     assert np.all(ref[:4] > 10) and np.all(ref[4:] == 0)
     assert np.allclose(lux, ref, rtol=0.01, atol=1e-9)
+
+
+#: a prism1 that ignores DxA: every ray is reflected about the plane normal to m = (d - e)
+#: / |d - e|, so light along d = (A1, A2, A3) leaves along e = (A4, A5, A6) and the reverse
+#: (bidirectional, no concentration)
+HOUSEHOLDER_CAL = """
+mx = (A1 - A4) / sqrt((A1-A4)^2 + (A2-A5)^2 + (A3-A6)^2);
+my = (A2 - A5) / sqrt((A1-A4)^2 + (A2-A5)^2 + (A3-A6)^2);
+mz = (A3 - A6) / sqrt((A1-A4)^2 + (A2-A5)^2 + (A3-A6)^2);
+dm = Dx*mx + Dy*my + Dz*mz;
+dx = Dx - 2*dm*mx; dy = Dy - 2*dm*my; dz = Dz - 2*dm*mz;
+coef = A7;
+"""
+
+
+def test_function_without_dxa_keeps_the_light_its_virtual_source_misses(tmp_path,
+                                                                         monkeypatch):
+    """With a function that ignores DxA the virtual source made at the panel's centre is only
+    near the light's real images (they move across the panel), so its shadow rays find part
+    of the light (rtrace -ab 0: about 40 % here). Scattered rays redirected by the panel
+    keep what they find outside the virtual source's solid angle, so the sum equals plain
+    path tracing of the function (scattered rays only, no virtual source) within the noise;
+    dropping all scattered light through the panel on the virtual source's side (Radiance's
+    rule) would lose about 60 % of it."""
+    import daylum.lights.virtual
+
+    big = BULB.replace(f" {R_BULB}\n", " 0.3\n")
+    mat = ("void prism1 panel_mat\n5 coef dx dy dz redirect.cal\n0\n"
+           "7 0 0.70710678 0.70710678 0 0.8660254 0.5 0.9\n")
+    p = _room(tmp_path, mat, HOUSEHOLDER_CAL, "hh.rad", big)
+    pts = CEILING[:3]
+    lux, err = daylum_lux(p, pts, samples=2048, bounces=1)
+    monkeypatch.setattr(daylum.lights.virtual, "find_virtual_locals", lambda *a: [])
+    ref, ref_err = daylum_lux(p, pts, samples=2048, bounces=1)
+    assert np.all(ref > 300)
+    assert np.all(np.abs(lux - ref) <= 3 * np.hypot(err, ref_err))
