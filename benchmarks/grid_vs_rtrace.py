@@ -265,7 +265,7 @@ def parse_log(text):
 
     results, rows, head = [], None, None
     for ln in text.splitlines():
-        m = re.match(r"== (\w+)_(\d+): (\d+) sensors", ln)
+        m = re.match(r"== ([\w-]+)_(\d+): (\d+) sensors", ln)
         if m:
             if rows is not None:
                 results.append((head[0], head[1], rows))
@@ -329,7 +329,7 @@ def main(argv=None) -> int:
                       [16, 32, 64, 128, (32, "off"), (128, "off")], 512,
                       [RTRACE_SETTINGS[1], RTRACE_SETTINGS[3]], False),
         "electric1k": ("electric-lit office", electric, grid_points((0, 0), (6, 8), 0.8, 1000),
-                       [32, 64, 128, 256], 2048, RTRACE_SETTINGS[:4], True),
+                       [64, 128, 256, 512], 2048, RTRACE_SETTINGS[:4], True),
     }
     if args.quick:
         cases = [("daylit office", office, grid_points((0, 0), (4, 6), 0.8, 1000),
