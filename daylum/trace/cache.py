@@ -181,6 +181,7 @@ class IrradianceCache:
         r = np.where(found, rec, 0)
         Ri = self.R[r]
         ndot = np.einsum("qkj,qj->qk", self.N[r], n)
+        dist = np.where(found, dist, 0.0)  # inf where no record was found
         err = dist / Ri + np.sqrt(np.maximum(0.0, 1.0 - ndot))
         # the record must lie in the point's plane (not on a nearby parallel surface)
         off = np.abs(np.einsum("qkj,qkj->qk", x[:, None, :] - self.P[r], self.N[r]))
@@ -234,7 +235,8 @@ def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False
         R = np.concatenate(list(runner.run(new, [(c, np.zeros(1, int))
                                                  for c in chunks(len(new))])))
         # a record reaches at least half its cell (else the tiny ones in corners never serve)
-        R = np.maximum(R, 0.5 * cell / 2**level / a)
+        # and at most eight first-level cells (open surroundings give R = inf)
+        R = np.clip(R, 0.5 * cell / 2**level / a, 8 * cell / a)
         rec_rows = np.vstack([rec_rows, new])
         rec_R = np.concatenate([rec_R, R])
         probe_cache = IrradianceCache(rec_rows[:, :3], rec_rows[:, 3:6], rec_R,
