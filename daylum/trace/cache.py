@@ -217,8 +217,8 @@ def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False
     else:
         count = int(np.clip(-(-PROBE_TOTAL // len(sensors)), PROBES, PROBE_MAX))
         runner.settings = replace(settings, stage=Stage("probe", probes=count))
-    found = runner.run(sensors, [(c, np.zeros(1, int)) for c in chunks(len(sensors))])
-    pts = np.concatenate(list(found)) if len(found) else np.zeros((0, 7))
+    found = list(runner.run(sensors, [(c, np.zeros(1, int)) for c in chunks(len(sensors))]))
+    pts = np.concatenate(found) if found else np.zeros((0, 7))
     if len(pts) == 0:
         runner.settings = settings
         return None

@@ -59,6 +59,21 @@ def test_same_bits_as_local_for_any_chunking(dask_client, room, monkeypatch):
     assert all(v["built"].get(key, 0) <= 1 for v in st.values())
 
 
+def test_irradiance_cache_same_bits_on_the_cluster(dask_client, room):
+    """With the irradiance cache (probes, record radii, records and the gathering sensors
+    all run as cluster chunks) the numbers are the local ones bit for bit."""
+    import daylum.scene
+
+    scene = daylum.scene.load(room)
+    s = room_sensors(4)
+    kw = dict(FAST, bounces=3, cache="on")
+    ref = _local(scene, s, **kw)
+    got = _cluster(dask_client, scene, room, s, **kw)
+    assert ref.settings["cache_records"] > 0
+    assert got.settings["cache_records"] == ref.settings["cache_records"]
+    _same(ref, got)
+
+
 def test_target_error_across_the_cluster(dask_client, room):
     """--target-error: the driver continues passes for sensors still above it with the
     chunk sums from the workers, exactly as a local run."""
