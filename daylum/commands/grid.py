@@ -163,7 +163,10 @@ def run(args) -> int:
         print(daylight_factor_summary(values, errors, res.seconds, df.outside_lux),
               file=sys.stderr)
     elif not args.quiet:
-        print(summary_line(res.lux, res.lux_stderr, res.seconds), file=sys.stderr)
+        line = summary_line(res.lux, res.lux_stderr, res.seconds)
+        if res.settings.get("cache_records"):
+            line += f", irradiance cache of {res.settings['cache_records']} records"
+        print(line, file=sys.stderr)
     return 0
 
 

@@ -197,11 +197,12 @@ class IrradianceCache:
         return np.einsum("qk,qkc->qc", w, self.E[rec])
 
 
-def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False
-          ) -> IrradianceCache | None:
+def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False,
+          progress=None) -> IrradianceCache | None:
     """Place the records for these sensors (n, 6) (or, with ``rays``, camera rays: origin and
     unit direction) and trace them through ``runner``, whose tasks read ``runner.settings``.
-    Returns None when nothing diffuse is seen."""
+    ``progress(done, total)`` follows the records' passes. Returns None when nothing diffuse
+    is seen."""
     from dataclasses import replace
 
     from daylum.trace.grid import _chunks, _passes
@@ -248,7 +249,7 @@ def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False
     rs = staged("record", target_error=RECORD_ERROR, samples=RECORD_SAMPLES,
                 max_samples=RECORD_MAX, seed=settings.seed ^ SEED_RECORD)
     runner.settings = rs
-    res = _passes(runner, rec_rows, rs, nworkers)
+    res = _passes(runner, rec_rows, rs, nworkers, progress)
     runner.settings = settings
     return IrradianceCache(rec_rows[:, :3], rec_rows[:, 3:6], rec_R, res.mean, res.var_mean,
                            res.var_lux_mean, a)

@@ -188,15 +188,30 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
     records = 0
     try:
         run_settings = settings
+        offset = 0
         if use_cache(settings, n):
             from daylum.trace import cache
 
-            gc_ = cache.build(runner, sensors, settings, nworkers)
+            # one bar over both phases: the records' work, then the sensors' first passes
+            first = n * max(2, -(-settings.samples // settings.batch))
+            seen = [0]
+
+            def rec_progress(done, total):
+                seen[0] = done
+                progress(done, total + first)
+
+            gc_ = cache.build(runner, sensors, settings, nworkers,
+                              progress=rec_progress if progress else None)
+            offset = seen[0]
             if gc_ is not None:
                 records = len(gc_)
                 run_settings = replace(settings, stage=cache.Stage("gather", gc_))
         runner.settings = run_settings
-        acc = _passes(runner, sensors, run_settings, nworkers, progress, t0)
+        sens_progress = progress
+        if progress is not None and offset:
+            def sens_progress(done, total):
+                progress(done + offset, total + offset)
+        acc = _passes(runner, sensors, run_settings, nworkers, sens_progress, t0)
     finally:
         runner.close()
     info = settings.as_dict()

@@ -145,3 +145,39 @@ def test_projected_portal_sampling_is_exact_and_lower_noise(x):
         Du = P.sample(X, rng.random(m), rng.random(m))
         wu = np.maximum(Du[:, 2], 0) / P.pdf(X, Du)
         assert w.std() / w.mean() < 0.5 * wu.std() / wu.mean()
+
+
+def test_progress_covers_records_and_sensors():
+    """One progress bar over the records' passes and the sensors' passes: never backwards,
+    never beyond its total, ending at it."""
+    scene, pts, _ = _case("17_radiosity_room")
+    seen = []
+    res = daylum.trace.irradiance(scene, pts, cache="on", samples=64, target_error=0,
+                                  workers=1, progress=lambda d, t: seen.append((d, t)))
+    assert res.settings["cache_records"] > 0 and len(seen) >= 2
+    done = [d for d, _ in seen]
+    assert done == sorted(done) and all(d <= t for d, t in seen)
+    assert seen[-1][0] == seen[-1][1]
+
+
+def test_cli_cache_option_and_summary(tmp_path, capsys):
+    """`daylum grid --cache on` names the cache in its summary line and the TSV settings;
+    --cache off traces full paths and says so."""
+    from daylum.cli import main
+
+    d = VAL / "17_radiosity_room"
+    out = tmp_path / "g.tsv"
+    assert main(["grid", str(d / "scene.rad"), "--points", str(d / "grid.pts"), "--cache",
+                 "on", "--samples", "64", "--target-error", "0", "--format", "tsv", "-o",
+                 str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "irradiance cache of" in err
+    assert "--cache on --cache-accuracy 0.3" in out.read_text()
+    assert main(["grid", str(d / "scene.rad"), "--points", str(d / "grid.pts"), "--cache",
+                 "off", "--samples", "64", "--target-error", "0", "--format", "tsv", "-o",
+                 str(out)]) == 0
+    assert "irradiance cache" not in capsys.readouterr().err
+    assert "--cache off" in out.read_text()
+    assert main(["grid", str(d / "scene.rad"), "--points", str(d / "grid.pts"),
+                 "--cache-accuracy", "2"]) == 2
+    assert "--cache-accuracy" in capsys.readouterr().err
