@@ -241,7 +241,7 @@ def render(
             tmax = np.full_like(tmax, np.inf)
         # the irradiance cache of the interreflected light, shared by every chunk (forked
         # workers inherit it); see daylum.trace.cache
-        _CACHE["irr"] = (_image_cache(scene, org[valid], dirs[valid], settings)
+        _CACHE["irr"] = (_image_cache(scene, org[valid], dirs[valid], settings, progress)
                          if getattr(radiance_fn, "__module__", "") == "daylum.trace" else None)
         try:
             rgb_v, se_v, n_v = _radiance_chunks(
@@ -277,15 +277,28 @@ _LUMW = np.array([0.265, 0.670, 0.065])
 _CACHE: dict = {}
 
 
-def _image_cache(scene, org, dirs, settings):
+def _image_cache(scene, org, dirs, settings, progress=False):
     """The irradiance cache for these camera rays, or None (``cache`` "off", direct only,
-    a tracer without one)."""
+    a tracer without one); a progress bar on a terminal while its records are traced."""
     try:
         from daylum.trace.grid import image_cache
     except ImportError:
         return None
     keys = ("bounces", "direct_only", "seed", "workers", "cache", "cache_accuracy")
-    return image_cache(scene, org, dirs, **{k: settings[k] for k in keys if k in settings})
+    bar = []
+
+    def update(done, total):  # the bar (and its thread) starts after the workers forked
+        if not bar:
+            bar.append(_progress_callback("irradiance cache"))
+        if bar[0]:
+            bar[0](done, total)
+
+    try:
+        return image_cache(scene, org, dirs, progress=update if progress else None,
+                           **{k: settings[k] for k in keys if k in settings})
+    finally:
+        if bar and bar[0]:
+            bar[0].stop()
 
 
 def _refine(scene, org, dirs, tmax, idx, rgb_v, se_v, n_v, k, npix, settings, t0):

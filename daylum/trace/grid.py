@@ -367,7 +367,7 @@ def radiance(scene, org, dirs, ctx=None, tmax=None, irr_cache=None, **kw) -> Rad
 IMAGE_PROBES = 20000
 
 
-def image_cache(scene, org, dirs, **kw):
+def image_cache(scene, org, dirs, progress=None, **kw):
     """An irradiance cache (``daylum.trace.cache``) for camera rays org, dirs (n, 3): records
     where (up to IMAGE_PROBES evenly spread) rays first meet a plain diffuse surface. None
     when the settings leave it out (``cache`` off, direct only) or nothing diffuse is seen."""
@@ -381,6 +381,7 @@ def image_cache(scene, org, dirs, **kw):
     runner = _Runner(scene, settings)
     try:
         return cache.build(runner, np.ascontiguousarray(rows, float), settings,
-                           getattr(runner, "nworkers", settings.nworkers), rays=True)
+                           getattr(runner, "nworkers", settings.nworkers), rays=True,
+                           progress=progress)
     finally:
         runner.close()
