@@ -70,8 +70,10 @@ class Stage:
 
 
 def cacheable(mats, m: np.ndarray) -> np.ndarray:
-    """(n,) bool: materials m are plain Lambertian reflectors (no specular, no transmission)."""
-    return (mats.kind[m] == kinds.WARD) & (mats.spec[m] <= 0) & (mats.trans[m] <= 0)
+    """(n,) bool: materials m are plain Lambertian reflectors (no specular, no transmission)
+    that reflect something (a black surface needs no records)."""
+    return (mats.kind[m] == kinds.WARD) & (mats.spec[m] <= 0) & (mats.trans[m] <= 0) & \
+        (mats.color[m] @ LUM > 0)
 
 
 def probe(ctx, rows: np.ndarray, idx: np.ndarray, seed: int, count: int = PROBES) -> np.ndarray:
