@@ -76,7 +76,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="irradiance cache for the interreflected light (default auto: on for "
                         "grids of 2,000 sensors or more)")
     p.add_argument("--cache-accuracy", "-aa", type=float, default=None, metavar="A",
-                   help="cache interpolation accuracy, like rtrace -aa (default 0.3; smaller: "
+                   help="cache interpolation accuracy, like rtrace -aa (default 0.2; smaller: "
                         "more records, closer to full paths)")
     p.add_argument("--direct-only", action="store_true",
                    help="only light arriving straight from sources and sky (no interreflection)")

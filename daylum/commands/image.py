@@ -127,7 +127,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="irradiance cache for the interreflected light (default: on; off "
                         "traces every path in full)")
     p.add_argument("--cache-accuracy", "-aa", type=float, default=None, metavar="A",
-                   help="cache interpolation accuracy, like rpict -aa (default 0.3)")
+                   help="cache interpolation accuracy, like rpict -aa (default 0.2)")
     p.add_argument("--time-limit", type=float, default=None, help="seconds (0: none)")
     p.add_argument("--seed", type=int, default=1, help="random seed (1)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: every core)")

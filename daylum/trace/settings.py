@@ -46,7 +46,7 @@ class Settings:
     batch: int = 32
     rr_depth: int = 3
     cache: str = "auto"
-    cache_accuracy: float = 0.3
+    cache_accuracy: float = 0.2
     stage: object = field(default=None, compare=False, repr=False)
 
     def checked(self) -> Settings:
@@ -64,7 +64,7 @@ class Settings:
         if self.cache not in ("auto", "on", "off"):
             raise UsageError("--cache is one of auto, on, off")
         if not 0 < self.cache_accuracy <= 1:
-            raise UsageError("--cache-accuracy is a fraction between 0 and 1 (e.g. 0.3)")
+            raise UsageError("--cache-accuracy is a fraction between 0 and 1 (e.g. 0.2)")
         batch = max(1, min(self.batch, self.samples))
         return replace(self, batch=batch, max_samples=max(self.max_samples, self.samples))
 

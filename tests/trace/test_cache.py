@@ -172,7 +172,7 @@ def test_cli_cache_option_and_summary(tmp_path, capsys):
                  str(out)]) == 0
     err = capsys.readouterr().err
     assert "irradiance cache of" in err
-    assert "--cache on --cache-accuracy 0.3" in out.read_text()
+    assert "--cache on --cache-accuracy 0.2" in out.read_text()
     assert main(["grid", str(d / "scene.rad"), "--points", str(d / "grid.pts"), "--cache",
                  "off", "--samples", "64", "--target-error", "0", "--format", "tsv", "-o",
                  str(out)]) == 0
