@@ -28,3 +28,23 @@ def test_far_and_millimetre_scenes_match(tmp_path):
     assert np.all(base > 0)
     assert np.allclose(l_far, base, rtol=1e-3)
     assert np.allclose(l_mm, base, rtol=1e-3)
+
+
+def test_far_and_millimetre_scenes_match_with_the_cache(tmp_path):
+    """With the irradiance cache (record cells scale with the probe distances, records are
+    found in float64 k-d trees) the daylit office far away or in millimetres agrees with
+    itself within 3 combined standard errors (the record placement moves with rounding, so
+    the numbers are not identical)."""
+    room = ROOT / "scenes" / "office" / "office.rad"
+    pts = np.loadtxt(ROOT / "sensors" / "office.pts")[::4]
+    far = write_scene(tmp_path, f"!xform -t 100000 100000 0 {room}\n", "far.rad")
+    mm = write_scene(tmp_path, f"!xform -s 1000 {room}\n", "mm.rad")
+    kw = dict(samples=128, target_error=0, cache="on")
+    base, err = daylum_lux(room, pts, **kw)
+    p_far = pts.copy()
+    p_far[:, :2] += 100000
+    p_mm = pts.copy()
+    p_mm[:, :3] *= 1000
+    for path, p in ((far, p_far), (mm, p_mm)):
+        lux, e = daylum_lux(path, p, **kw)
+        assert np.all(np.abs(lux - base) <= 3 * np.hypot(e, err) + 1e-3 * base)
