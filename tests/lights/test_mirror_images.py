@@ -32,18 +32,24 @@ FLOORS = {"polygon": "mir polygon floor\n0\n0\n12 -3 -3 0  3 -3 0  3 3 0  -3 3 0
 
 @pytest.mark.radiance
 @pytest.mark.parametrize("shape", ["polygon", "ring"])
-def test_sphere_light_seen_in_a_mirror_floor(tmp_path, radiance, shape):
-    """A sphere light (radiance L, radius r) 1 m above a 0.8 mirror: a downward sensor sees
-    only its image at (0, 0, -1): E = 0.8 L pi (r/d)^2 cos, d the distance to the image;
-    rtrace -ab 0 agrees, and paths that reach the bulb by the mirror add nothing more."""
-    p = write_scene(tmp_path, BULB_OVER_MIRROR.format(floor=FLOORS[shape]))
+
+def bulb_image_lux(rho=0.8):
+    """Sensors (3, 6) under BULB_OVER_MIRROR and the closed form of their lux from the bulb's
+    image at (0, 0, -1) in a mirror of reflectance rho: E = rho L pi (r/d)^2 cos."""
     pts = np.array([[0.3, 0, 0.5, 0, 0, -1], [1, 0.5, 0.3, 0, 0, -1],
                     [-0.5, 0.2, 0.6, -0.6, 0, -0.8]])
     L, r = 1000 * 179, 0.05
     d = np.array([0, 0, -1.0]) - pts[:, :3]
     dist = np.linalg.norm(d, axis=1)
     n = pts[:, 3:] / np.linalg.norm(pts[:, 3:], axis=1)[:, None]
-    exact = 0.8 * L * np.pi * (r / dist) ** 2 * np.einsum("ij,ij->i", d, n) / dist
+    return pts, rho * L * np.pi * (r / dist) ** 2 * np.einsum("ij,ij->i", d, n) / dist
+
+def test_sphere_light_seen_in_a_mirror_floor(tmp_path, radiance, shape):
+    """A sphere light (radiance L, radius r) 1 m above a 0.8 mirror: a downward sensor sees
+    only its image at (0, 0, -1): E = 0.8 L pi (r/d)^2 cos, d the distance to the image;
+    rtrace -ab 0 agrees, and paths that reach the bulb by the mirror add nothing more."""
+    p = write_scene(tmp_path, BULB_OVER_MIRROR.format(floor=FLOORS[shape]))
+    pts, exact = bulb_image_lux()
     lux, _ = daylum_lux(p, pts, samples=256, direct_only=True)
     assert np.allclose(lux, exact, rtol=2e-3)
     ref = rtrace_lux(radiance, p, pts, "-ab", "0")

@@ -196,20 +196,14 @@ def test_mirror_like_prism1_gives_a_mirror_image(tmp_path):
     (radiance L, radius r) 1 m up: its virtual source is the light's mirror image at
     (0, 0, -1), E = 0.8 L pi (r/d)^2 cos as for a 0.8 mirror (closed form; rtrace keeps a
     reflecting prism's virtual source on the light's side, so it is no reference here)."""
-    from tests.lights.test_mirror_images import BULB_OVER_MIRROR
+    from tests.lights.test_mirror_images import BULB_OVER_MIRROR, bulb_image_lux
     from tests.lights.test_prism import MIRROR_CAL
 
     (tmp_path / "redirect.cal").write_text(MIRROR_CAL)
     floor = "void prism1 pm\n5 coef dx dy dz redirect.cal\n0\n1 .8\n" \
             "pm polygon floor\n0\n0\n12 -3 -3 0  3 -3 0  3 3 0  -3 3 0"
     p = write_scene(tmp_path, BULB_OVER_MIRROR.format(floor=floor))
-    pts = np.array([[0.3, 0, 0.5, 0, 0, -1], [1, 0.5, 0.3, 0, 0, -1],
-                    [-0.5, 0.2, 0.6, -0.6, 0, -0.8]])
-    L, r = 1000 * 179, 0.05
-    d = np.array([0, 0, -1.0]) - pts[:, :3]
-    dist = np.linalg.norm(d, axis=1)
-    n = pts[:, 3:] / np.linalg.norm(pts[:, 3:], axis=1)[:, None]
-    exact = 0.8 * L * np.pi * (r / dist) ** 2 * np.einsum("ij,ij->i", d, n) / dist
+    pts, exact = bulb_image_lux()
     lux, _ = daylum_lux(p, pts, samples=256, direct_only=True)
     assert np.allclose(lux, exact, rtol=2e-3)
 
