@@ -30,9 +30,6 @@ FLOORS = {"polygon": "mir polygon floor\n0\n0\n12 -3 -3 0  3 -3 0  3 3 0  -3 3 0
           "ring": "mir ring floor\n0\n0\n8 0 0 0  0 0 1  0 3"}
 
 
-@pytest.mark.radiance
-@pytest.mark.parametrize("shape", ["polygon", "ring"])
-
 def bulb_image_lux(rho=0.8):
     """Sensors (3, 6) under BULB_OVER_MIRROR and the closed form of their lux from the bulb's
     image at (0, 0, -1) in a mirror of reflectance rho: E = rho L pi (r/d)^2 cos."""
@@ -44,6 +41,9 @@ def bulb_image_lux(rho=0.8):
     n = pts[:, 3:] / np.linalg.norm(pts[:, 3:], axis=1)[:, None]
     return pts, rho * L * np.pi * (r / dist) ** 2 * np.einsum("ij,ij->i", d, n) / dist
 
+
+@pytest.mark.radiance
+@pytest.mark.parametrize("shape", ["polygon", "ring"])
 def test_sphere_light_seen_in_a_mirror_floor(tmp_path, radiance, shape):
     """A sphere light (radiance L, radius r) 1 m above a 0.8 mirror: a downward sensor sees
     only its image at (0, 0, -1): E = 0.8 L pi (r/d)^2 cos, d the distance to the image;
