@@ -76,51 +76,46 @@ def cacheable(mats, m: np.ndarray) -> np.ndarray:
         (mats.color[m] @ LUM > 0)
 
 
-def probe(ctx, rows: np.ndarray, idx: np.ndarray, seed: int, count: int = PROBES) -> np.ndarray:
-    """Diffuse surface points (k, 7) seen from sensors rows[idx] by ``count`` rays each: x y z,
-    nx ny nz facing the sensor, and the distance from the sensor."""
-    n = len(idx)
+def _cosine_rays(ctx, rows, idx, seed, count):
+    """``count`` cosine-distributed rays from each of the points rows[idx] (x y z nx ny nz),
+    keyed by (seed, row, ray): their directions (len(idx)*count, 3) and first hits."""
+    from daylum.geometry.hits import offset_origins
+
     si = np.repeat(idx, count)
-    keys = lane_keys(seed ^ _SEED_PROBE, si, np.zeros_like(si), np.tile(np.arange(count), n))
+    keys = lane_keys(seed, si, np.zeros_like(si), np.tile(np.arange(count), len(idx)))
     P = rows[si, :3]
     N = rows[si, 3:6]
     d, _ = cosine_hemisphere(N, uniform(keys, 1), uniform(keys, 2))
-    from daylum.geometry.hits import offset_origins
-
     geom = ctx.geom
-    h = geom.intersect(offset_origins(P, N, geom.eps_at(P), d), d)
+    return d, geom.intersect(offset_origins(P, N, geom.eps_at(P), d), d)
+
+
+def _diffuse_hits(ctx, d, h) -> np.ndarray:
+    """The hits h of rays along d that land on a cacheable surface, as points (k, 7):
+    x y z, nx ny nz facing the ray's origin, and the distance."""
     ok = h.hit
     ok[ok] = cacheable(ctx.mats, ctx.mats.surf_mat[h.surf[ok]])
     Nf = h.N[ok] * np.where(dot(d[ok], h.N[ok]) < 0, 1.0, -1.0)[:, None]
     return np.column_stack([h.P[ok], Nf, h.t[ok]])
 
 
+def probe(ctx, rows: np.ndarray, idx: np.ndarray, seed: int, count: int = PROBES) -> np.ndarray:
+    """Diffuse surface points (k, 7) seen from sensors rows[idx] by ``count`` rays each (see
+    ``_diffuse_hits``)."""
+    return _diffuse_hits(ctx, *_cosine_rays(ctx, rows, idx, seed ^ _SEED_PROBE, count))
+
+
 def probe_rays(ctx, rows: np.ndarray, idx: np.ndarray) -> np.ndarray:
-    """Diffuse surface points (k, 7) first hit by rays rows[idx] (origin, unit direction):
-    x y z, nx ny nz facing the ray's origin, and the distance."""
-    geom = ctx.geom
-    h = geom.intersect(rows[idx, :3], rows[idx, 3:6])
-    ok = h.hit
-    ok[ok] = cacheable(ctx.mats, ctx.mats.surf_mat[h.surf[ok]])
-    d = rows[idx, 3:6][ok]
-    Nf = h.N[ok] * np.where(dot(d, h.N[ok]) < 0, 1.0, -1.0)[:, None]
-    return np.column_stack([h.P[ok], Nf, h.t[ok]])
+    """Diffuse surface points (k, 7) first hit by rays rows[idx] (origin, unit direction)."""
+    d = rows[idx, 3:6]
+    return _diffuse_hits(ctx, d, ctx.geom.intersect(rows[idx, :3], d))
 
 
 def radius(ctx, rows: np.ndarray, idx: np.ndarray, seed: int) -> np.ndarray:
     """Harmonic mean distance (len(idx),) from record points rows[idx] to the surfaces
     around them (inf if every ray escapes)."""
-    from daylum.geometry.hits import offset_origins
-
     n = len(idx)
-    si = np.repeat(idx, RADIUS_RAYS)
-    keys = lane_keys(seed ^ _SEED_RADIUS, si, np.zeros_like(si),
-                     np.tile(np.arange(RADIUS_RAYS), n))
-    P = rows[si, :3]
-    N = rows[si, 3:6]
-    d, _ = cosine_hemisphere(N, uniform(keys, 1), uniform(keys, 2))
-    geom = ctx.geom
-    h = geom.intersect(offset_origins(P, N, geom.eps_at(P), d), d)
+    _, h = _cosine_rays(ctx, rows, idx, seed ^ _SEED_RADIUS, RADIUS_RAYS)
     inv = np.where(h.hit, 1.0 / np.maximum(h.t, 1e-12), 0.0).reshape(n, RADIUS_RAYS)
     s = inv.sum(axis=1)
     with np.errstate(divide="ignore"):
@@ -141,15 +136,17 @@ def select(points: np.ndarray, cell: float) -> np.ndarray:
 
 class IrradianceCache:
     """Records: points P (r, 3), facing normals N (r, 3), radius R (r,), E_rest (r, 3) W/m^2,
-    its variance of the mean var (r, 3) and the variance of its lux var_lux (r,)."""
+    its variance of the mean var (r, 3) and the variance of its lux var_lux (r,); without
+    E (records placed, not yet traced) the values are zero."""
 
-    def __init__(self, P, N, R, E, var, var_lux, accuracy):
+    def __init__(self, P, N, R, E=None, var=None, var_lux=None, accuracy=0.2):
         self.P = np.asarray(P, float)
         self.N = np.asarray(N, float)
         self.R = np.asarray(R, float)
-        self.E = np.asarray(E, float)
-        self.var = np.asarray(var, float)
-        self.var_lux = np.asarray(var_lux, float)
+        r = len(self.P)
+        self.E = np.zeros((r, 3)) if E is None else np.asarray(E, float)
+        self.var = np.zeros((r, 3)) if var is None else np.asarray(var, float)
+        self.var_lux = np.zeros(r) if var_lux is None else np.asarray(var_lux, float)
         self.a = float(accuracy)
         self._tree = None
 
@@ -209,49 +206,46 @@ def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False,
 
     from daylum.trace.grid import _chunks, _passes
 
-    def chunks(nrows):
-        return _chunks(np.arange(nrows), 1, settings, nworkers)
+    def run_rows(stage, rows):
+        """One task result per chunk of rows, for a probe or radius stage."""
+        runner.settings = replace(settings, stage=stage)
+        chunks = _chunks(np.arange(len(rows)), 1, settings, nworkers)
+        return list(runner.run(rows, [(c, np.zeros(1, int)) for c in chunks]))
 
-    def staged(kind, **kw):
-        return replace(settings, stage=Stage(kind), **kw)
-
-    if rays:
-        runner.settings = staged("probe_rays")
-    else:
-        count = int(np.clip(-(-PROBE_TOTAL // len(sensors)), PROBES, PROBE_MAX))
-        runner.settings = replace(settings, stage=Stage("probe", probes=count))
-    found = list(runner.run(sensors, [(c, np.zeros(1, int)) for c in chunks(len(sensors))]))
-    pts = np.concatenate(found) if found else np.zeros((0, 7))
-    if len(pts) == 0:
+    try:
+        if rays:
+            found = run_rows(Stage("probe_rays"), sensors)
+        else:
+            count = int(np.clip(-(-PROBE_TOTAL // len(sensors)), PROBES, PROBE_MAX))
+            found = run_rows(Stage("probe", probes=count), sensors)
+        pts = np.concatenate(found) if found else np.zeros((0, 7))
+        if len(pts) == 0:
+            return None
+        cell = CELL * float(np.median(pts[:, 6]))
+        rec_rows = np.zeros((0, 6))
+        rec_R = np.zeros(0)
+        todo = pts[:, :6]
+        a = settings.cache_accuracy
+        for level in range(LEVELS):
+            if len(todo) == 0:
+                break
+            new = todo[select(todo, cell / 2**level)]
+            R = np.concatenate(run_rows(Stage("radius"), new))
+            # a record reaches at least half its cell (else the tiny ones in corners never
+            # serve) and at most eight first-level cells (open surroundings give R = inf)
+            R = np.clip(R, 0.5 * cell / 2**level / a, 8 * cell / a)
+            rec_rows = np.vstack([rec_rows, new])
+            rec_R = np.concatenate([rec_R, R])
+            placed = IrradianceCache(rec_rows[:, :3], rec_rows[:, 3:6], rec_R, accuracy=a)
+            _, _, ok = placed.weights(todo[:, :3], todo[:, 3:6])
+            todo = todo[~ok]
+        # E_rest of every record, to its own target error
+        rs = replace(settings, stage=Stage("record"), target_error=RECORD_ERROR,
+                     samples=RECORD_SAMPLES, max_samples=RECORD_MAX,
+                     seed=settings.seed ^ SEED_RECORD)
+        runner.settings = rs
+        res = _passes(runner, rec_rows, rs, nworkers, progress)
+    finally:
         runner.settings = settings
-        return None
-    cell = CELL * float(np.median(pts[:, 6]))
-    rec_rows = np.zeros((0, 6))
-    rec_R = np.zeros(0)
-    todo = pts[:, :6]
-    a = settings.cache_accuracy
-    for level in range(LEVELS):
-        if len(todo) == 0:
-            break
-        new = todo[select(todo, cell / 2**level)]
-        runner.settings = staged("radius")
-        R = np.concatenate(list(runner.run(new, [(c, np.zeros(1, int))
-                                                 for c in chunks(len(new))])))
-        # a record reaches at least half its cell (else the tiny ones in corners never serve)
-        # and at most eight first-level cells (open surroundings give R = inf)
-        R = np.clip(R, 0.5 * cell / 2**level / a, 8 * cell / a)
-        rec_rows = np.vstack([rec_rows, new])
-        rec_R = np.concatenate([rec_R, R])
-        probe_cache = IrradianceCache(rec_rows[:, :3], rec_rows[:, 3:6], rec_R,
-                                      np.zeros((len(rec_R), 3)), np.zeros((len(rec_R), 3)),
-                                      np.zeros(len(rec_R)), a)
-        _, _, ok = probe_cache.weights(todo[:, :3], todo[:, 3:6])
-        todo = todo[~ok]
-    # E_rest of every record, to its own target error
-    rs = staged("record", target_error=RECORD_ERROR, samples=RECORD_SAMPLES,
-                max_samples=RECORD_MAX, seed=settings.seed ^ SEED_RECORD)
-    runner.settings = rs
-    res = _passes(runner, rec_rows, rs, nworkers, progress)
-    runner.settings = settings
     return IrradianceCache(rec_rows[:, :3], rec_rows[:, 3:6], rec_R, res.mean, res.var_mean,
                            res.var_lux_mean, a)

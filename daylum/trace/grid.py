@@ -72,16 +72,23 @@ def _sensor_chunk(ctx, sensors, idx, passes, settings):
 
 def _usage(log, idx, lanes_per_sensor, nrec):
     """The sensors' summed weights on each record: (sensor, record, weight) arrays."""
-    if not log:
-        z = np.zeros(0, np.int64)
-        return z, z, np.zeros(0)
-    lane = np.concatenate([x[0] for x in log])
-    rec = np.concatenate([x[1] for x in log])
-    g = np.concatenate([x[2] for x in log])
-    key = (lane // lanes_per_sensor).astype(np.int64) * nrec + rec
+    lane, rec, g = _joined(log)
+    pos, rec, tot = _sum_pairs(lane // lanes_per_sensor, rec, g, nrec)
+    return np.asarray(idx)[pos], rec, tot
+
+
+def _joined(triples):
+    """(a, b, c) arrays: the concatenation of a list of (a, b, c) array triples."""
+    if not triples:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)
+    return tuple(np.concatenate([t[k] for t in triples]) for k in range(3))
+
+
+def _sum_pairs(a, b, w, nb):
+    """Weights w summed over equal (a, b) pairs (b < nb): (a, b, sum) for each pair."""
+    key = np.asarray(a, np.int64) * nb + b
     u, inv = np.unique(key, return_inverse=True)
-    tot = np.bincount(inv, weights=g)
-    return np.asarray(idx)[u // nrec], u % nrec, tot
+    return u // nb, u % nb, np.bincount(inv.reshape(-1), weights=w)
 
 
 def _wants_guide(ctx) -> bool:
@@ -221,11 +228,13 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
                       seconds=time.perf_counter() - t0, settings=info)
 
 
-def use_cache(settings, nsensors: int) -> bool:
-    """Whether a grid of nsensors sensors uses the indirect-irradiance cache."""
+def use_cache(settings, nsensors: int | None = None) -> bool:
+    """Whether a grid of nsensors sensors (None: a picture) uses the irradiance cache: never
+    without interreflection or with ``cache`` "off"; "auto" means on for pictures and for
+    grids of ``cache.AUTO_SENSORS`` sensors or more."""
     if settings.direct_only or settings.bounces < 1 or settings.cache == "off":
         return False
-    if settings.cache == "on":
+    if settings.cache == "on" or nsensors is None:
         return True
     from daylum.trace.cache import AUTO_SENSORS
 
@@ -253,22 +262,21 @@ class _Acc:
         self.sq_lux[idx] += (rgb_to_lux(m) ** 2).sum(axis=1)
         self.nb[idx] += m.shape[1]
 
+    def lux_and_var(self, rows):
+        """Mean lux (k,) of rows and the variance of that mean (k,), from the batches."""
+        nb = self.nb[rows]
+        lux = rgb_to_lux(self.sums[rows] / nb[:, None])
+        return lux, np.maximum(self.sq_lux[rows] / nb - lux**2, 0) / np.maximum(nb - 1, 1)
+
     def finish(self, batch, cache=None):
         nb = self.nb
         self.mean = self.sums / nb[:, None]
         self.var_mean = np.maximum(self.sq / nb[:, None] - self.mean**2, 0.0) / \
             np.maximum(nb - 1, 1)[:, None]
-        self.lux = rgb_to_lux(self.mean)
-        self.var_lux_mean = np.maximum(self.sq_lux / nb - self.lux**2, 0) / np.maximum(nb - 1, 1)
+        self.lux, self.var_lux_mean = self.lux_and_var(slice(None))
         self.var_cache_lux = np.zeros(len(nb))
         if cache is not None and self.use:
-            s = np.concatenate([u[0] for u in self.use])
-            rec = np.concatenate([u[1] for u in self.use])
-            g = np.concatenate([u[2] for u in self.use])
-            key = s.astype(np.int64) * len(cache) + rec
-            u, inv = np.unique(key, return_inverse=True)
-            G = np.bincount(inv, weights=g)
-            s, rec = u // len(cache), u % len(cache)
+            s, rec, G = _sum_pairs(*_joined(self.use), len(cache))
             c = G / (nb[s] * batch)  # the sensor mean's weight on the record
             n = len(nb)
             self.var_cache_lux = np.bincount(s, weights=c**2 * cache.var_lux[rec], minlength=n)
@@ -305,11 +313,8 @@ def _passes(runner, rows, settings, nworkers, progress=None, t0=None) -> _Acc:
             break
         if settings.time_limit and time.perf_counter() - t0 > settings.time_limit:
             break
-        nb = acc.nb[active]
-        mean_lux = rgb_to_lux(acc.sums[active] / nb[:, None])
-        var = np.maximum(acc.sq_lux[active] / nb - mean_lux**2, 0)
-        err = np.sqrt(var / np.maximum(nb - 1, 1))
-        need = (err > settings.target_error * np.abs(mean_lux)) & (nb < cap)
+        mean_lux, var = acc.lux_and_var(active)
+        need = (np.sqrt(var) > settings.target_error * np.abs(mean_lux)) & (acc.nb[active] < cap)
         active = active[need]
         npass = min(done_pass, cap - done_pass)
         if npass <= 0:
@@ -374,7 +379,7 @@ def image_cache(scene, org, dirs, progress=None, **kw):
     from daylum.trace import cache
 
     settings = make_settings(**kw)
-    if settings.direct_only or settings.bounces < 1 or settings.cache == "off":
+    if not use_cache(settings):
         return None
     every = max(1, len(org) // IMAGE_PROBES)
     rows = np.column_stack([org, dirs])[::every]

@@ -127,15 +127,7 @@ def trace_sensors(ctx: Context, P, N, keys, settings, qmc=None, guide=None,
     }
     if rest_only:  # pdf 0: a sampled source reached by the first ray gets MIS weight 0
         S["pdf"] = np.zeros(n)
-    if cache is None:
-        _run(ctx, S, out, settings)
-        return out
-    S["gather"] = np.ones(n, bool)
-    ctx.cache, ctx.cache_log = cache, log
-    try:
-        _run(ctx, S, out, settings)
-    finally:
-        ctx.cache = ctx.cache_log = None
+    _run_cached(ctx, S, out, settings, cache, log)
     return out
 
 
@@ -189,16 +181,22 @@ def trace_rays(ctx: Context, org, dirs, keys, settings, tmax=None, cache=None) -
         "key": keys, "primary": np.ones(n, bool), "beta0": np.ones(n), "vm": np.full(n, -2),
         "anti": np.full(n, -1),
     }
-    if cache is None:
-        _run(ctx, S, out, settings, tmax)
-        return out
-    S["gather"] = np.ones(n, bool)
-    ctx.cache, ctx.cache_log = cache, None
-    try:
-        _run(ctx, S, out, settings, tmax)
-    finally:
-        ctx.cache = None
+    _run_cached(ctx, S, out, settings, cache, None, tmax)
     return out
+
+
+def _run_cached(ctx, S, out, settings, cache, log, tmax0=None) -> None:
+    """_run, with paths ending at the irradiance cache's records when ``cache`` is given
+    (the cache and the log of its use ride on the context for the shading functions)."""
+    if cache is None:
+        _run(ctx, S, out, settings, tmax0)
+        return
+    S["gather"] = np.ones(len(S["lane"]), bool)
+    ctx.cache, ctx.cache_log = cache, log
+    try:
+        _run(ctx, S, out, settings, tmax0)
+    finally:
+        ctx.cache = ctx.cache_log = None
 
 
 def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
@@ -397,15 +395,7 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
     doit = (depth <= bounces) & ~done
     if np.any(doit):
         j = np.flatnonzero(doit)
-        full = S["primary"][i][j]
-        for fl in (True, False):
-            jj = j[full == fl]
-            if len(jj) == 0:
-                continue
-            sub = _SubLobes(lob, jj)
-            c = _nee_dims(ctx, H, i[jj], Ng[jj], keys[jj], seg[jj], sub, fl,
-                          S["anti"][i[jj]])
-            np.add.at(out, lane[jj], beta[jj] * c)
+        np.add.at(out, lane[j], beta[j] * _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j))
     # continue the path
     cont = (depth < bounces) & ~done
     if not np.any(cont):
@@ -471,13 +461,7 @@ def _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out, want, mm):
     if len(j) == 0:
         return done
     rec, w = rec[ok], w[ok]
-    c = np.zeros((len(j), 3))
-    prim = S["primary"][i[j]]
-    for fl in (True, False):  # camera hits sample every source, as without the cache
-        s_ = np.flatnonzero(prim == fl)
-        if len(s_):
-            c[s_] = _nee_dims(ctx, H, i[j[s_]], Ng[j[s_]], keys[j[s_]], seg[j[s_]],
-                              _NoMIS(lob, j[s_]), fl, S["anti"][i[j[s_]]])
+    c = _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j, full_weight=True)
     rho = beta[j] * lob.cd[j] / np.pi
     Er = cache.value(rec, w)
     np.add.at(out, lane[j], beta[j] * c + rho * Er)
@@ -489,18 +473,6 @@ def _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out, want, mm):
         ctx.cache_log.append((np.repeat(lane[j], used.sum(axis=1)), rec[used], g[used]))
     done[j] = True
     return done
-
-
-class _NoMIS:
-    """Lobe evaluation with a zero sampling pdf: next-event estimates get full weight."""
-
-    def __init__(self, lob, sel):
-        self.lob = lob
-        self.sel = sel
-
-    def evalf(self, wi, lanes):
-        fc, _ = self.lob.eval(wi, self.sel[lanes])
-        return fc, np.zeros(len(wi))
 
 
 def settings_rr(ctx) -> int:
@@ -525,10 +497,30 @@ def _nee_dims(ctx, H, idx, Ng, keys, seg, sub, full, anti=None):
     return nee(ctx, H.P[idx], Ng, H.eps[idx], k2, 0, sub.evalf, full=full, anti=anti)
 
 
+def _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j, full_weight=False):
+    """Next-event estimates (len(j), 3) at the hits i[j] with lobes lob (rows j): every
+    source at camera rays' first hits, one chosen by power elsewhere. full_weight: the
+    lobe's sampling pdf counts as 0, so the estimates take the whole light (no MIS share
+    left to scattered rays: the cache's gathering)."""
+    c = np.zeros((len(j), 3))
+    full = S["primary"][i[j]]
+    for fl in (True, False):
+        s = np.flatnonzero(full == fl)
+        if len(s):
+            jj = j[s]
+            c[s] = _nee_dims(ctx, H, i[jj], Ng[jj], keys[jj], seg[jj],
+                             _SubLobes(lob, jj, full_weight), fl, S["anti"][i[jj]])
+    return c
+
+
 class _SubLobes:
-    def __init__(self, lob, sel):
+    """Lobe evaluation for the rows sel of a Lobes object (with zero pdf if full_weight)."""
+
+    def __init__(self, lob, sel, full_weight=False):
         self.lob = lob
         self.sel = sel
+        self.full_weight = full_weight
 
     def evalf(self, wi, lanes):
-        return self.lob.eval(wi, self.sel[lanes])
+        fc, pdf = self.lob.eval(wi, self.sel[lanes])
+        return fc, (np.zeros(len(wi)) if self.full_weight else pdf)

@@ -29,7 +29,8 @@ class Settings:
     batch : paths per sensor per pass; the passes are the batches of the error estimate.
     rr_depth : bounces before Russian roulette starts.
     cache : "auto", "on" or "off": the indirect-irradiance cache of sensor grids
-        (``daylum.trace.cache``; auto: on for grids of ``CACHE_AUTO_SENSORS`` sensors or more).
+        and pictures (``daylum.trace.cache``; auto: on for pictures and for grids of
+        ``cache.AUTO_SENSORS`` sensors or more, see ``grid.use_cache``).
     cache_accuracy : the cache's Radiance-style accuracy (like -aa): a record serves points
         within this fraction of its mean distance to the surfaces around it.
     stage : internal, the grid stage a worker task runs (``daylum.trace.cache.Stage``).
