@@ -11,6 +11,7 @@ import numpy as np
 
 from daylum.errors import SceneError
 from daylum.materials import kinds
+from daylum.trace.sampling import pick_rescaled
 
 
 class DistantSet:
@@ -176,12 +177,7 @@ class Portals:
 
             om = self._omegas(x)
             tot = np.maximum(om.sum(axis=1), 1e-300)
-            c = np.cumsum(om, axis=1) / tot[:, None]
-            k = np.minimum((ua[:, None] >= c).sum(axis=1), len(self.tris) - 1)
-            lo = np.where(k > 0, np.take_along_axis(c, np.maximum(k - 1, 0)[:, None], 1)[:, 0],
-                          0.0)
-            hi = np.take_along_axis(c, k[:, None], 1)[:, 0]
-            u1 = np.clip((ua - lo) / np.maximum(hi - lo, 1e-300), 0.0, 1.0 - 1e-12)
+            k, u1 = pick_rescaled(np.cumsum(om, axis=1) / tot[:, None], ua)
             out = np.empty((len(x), 3))
             for j in np.unique(k):
                 sel = k == j
@@ -253,11 +249,8 @@ class Portals:
 
         t = self._fine()[0]
         sq, _, pk = self._corners(x, n)
-        c = np.cumsum(pk, axis=1)
-        k = np.minimum((ua[:, None] >= c).sum(axis=1), len(t) - 1)
+        k, u0 = pick_rescaled(np.cumsum(pk, axis=1), ua)
         m = np.arange(len(x))
-        lo = np.where(k > 0, c[m, np.maximum(k - 1, 0)], 0.0)
-        u0 = np.clip((ua - lo) / np.maximum(c[m, k] - lo, 1e-300), 0.0, 1.0 - 1e-12)
         a, b, cc, d = (sq[m, k, i] for i in range(4))
         u1 = _linear(u0, a + cc, b + d)
         u2 = _linear(np.clip(ub, 0.0, 1.0 - 1e-12), (1 - u1) * a + u1 * b,
@@ -270,21 +263,11 @@ class Portals:
 
     def pdf_proj(self, x, n, D) -> np.ndarray:
         """Solid-angle density (m,) of direction D from x (normal n) under sample_proj."""
-
         t, e1, e2, _, _ = self._fine()
         sq, om, pk = self._corners(x, n)
         pdf = np.zeros(len(x))
         for k in range(len(t)):
-            p = np.cross(D, e2[k])
-            det = p @ e1[k]
-            ok = np.abs(det) > 1e-14
-            inv = 1.0 / np.where(ok, det, 1.0)
-            tv = x - t[k, 0]
-            b1 = np.einsum("ij,ij->i", tv, p) * inv
-            q = np.cross(tv, e1[k])
-            b2 = np.einsum("ij,ij->i", q, D) * inv
-            dist = (q @ e2[k]) * inv
-            hit = ok & (b1 >= 0) & (b2 >= 0) & (b1 + b2 <= 1) & (dist > 0)
+            hit, b1, b2, _ = _ray_triangle(x, D, t[k, 0], e1[k], e2[k])
             if not np.any(hit):
                 continue
             h = np.flatnonzero(hit)
@@ -325,17 +308,7 @@ class Portals:
         pdf = np.zeros(len(x))
         tot = self._omegas(x).sum(axis=1) if self.solid else None
         for k in range(len(self.tris)):
-            # Moller-Trumbore against triangle k, for all lanes
-            p = np.cross(D, self.e2[k])
-            det = p @ self.e1[k]
-            ok = np.abs(det) > 1e-14
-            inv = 1.0 / np.where(ok, det, 1.0)
-            tv = x - self.tris[k, 0]
-            u = np.einsum("ij,ij->i", tv, p) * inv
-            q = np.cross(tv, self.e1[k])
-            v = np.einsum("ij,ij->i", q, D) * inv
-            t = (q @ self.e2[k]) * inv
-            hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+            hit, _, _, t = _ray_triangle(x, D, self.tris[k, 0], self.e1[k], self.e2[k])
             if np.any(hit):
                 if self.solid:
                     pdf[hit] += 1.0 / np.maximum(tot[hit], 1e-300)
@@ -364,3 +337,18 @@ def _omega_unit(tri):
     den = 1 + np.einsum("ij,ij->i", a, b) + np.einsum("ij,ij->i", a, c) + \
         np.einsum("ij,ij->i", b, c)
     return 2 * np.arctan2(num, den)
+
+
+def _ray_triangle(x, D, v0, e1, e2):
+    """Moller-Trumbore of rays x + t D (m, 3) against one triangle (v0, edges e1, e2):
+    hit (m,) bool, barycentrics b1, b2 (m,) along e1, e2, and the distance t (m,)."""
+    p = np.cross(D, e2)
+    det = p @ e1
+    ok = np.abs(det) > 1e-14
+    inv = 1.0 / np.where(ok, det, 1.0)
+    tv = x - v0
+    b1 = np.einsum("ij,ij->i", tv, p) * inv
+    q = np.cross(tv, e1)
+    b2 = np.einsum("ij,ij->i", q, D) * inv
+    t = (q @ e2) * inv
+    return ok & (b1 >= 0) & (b2 >= 0) & (b1 + b2 <= 1) & (t > 0), b1, b2, t

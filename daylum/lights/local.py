@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.materials import kinds
-from daylum.trace.sampling import dot, uniform_cone
+from daylum.trace.sampling import dot, pick_rescaled, uniform_cone
 
 SAMPLEABLE = ("polygon", "mesh", "sphere", "bubble", "ring", "cone", "cup", "cylinder", "tube")
 #: the cone family and its front side (+1 outward, -1 inward)
@@ -141,12 +141,8 @@ class LocalSource:
         from daylum.lights.spherical import sample_triangle
 
         n = len(x)
-        c = np.cumsum(om, axis=1) / tot[:, None]
         # u1 picks the triangle and is rescaled within its share (keeps (u1, u2) well spread)
-        k = np.minimum((u1[:, None] >= c).sum(axis=1), len(self.tris) - 1)
-        lo = np.where(k > 0, np.take_along_axis(c, np.maximum(k - 1, 0)[:, None], 1)[:, 0], 0.0)
-        hi = np.take_along_axis(c, k[:, None], 1)[:, 0]
-        u1 = np.clip((u1 - lo) / np.maximum(hi - lo, 1e-300), 0.0, 1.0 - 1e-12)
+        k, u1 = pick_rescaled(np.cumsum(om, axis=1) / tot[:, None], u1)
         wi = np.empty((n, 3))
         for j in np.unique(k):
             sel = k == j

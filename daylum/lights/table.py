@@ -75,11 +75,14 @@ class LightTable:
         w = self._power[None, :] / np.maximum(d2, self._near2[None, :])
         return w / w.sum(axis=1, keepdims=True)
 
-    def sky_pdf(self, x: np.ndarray, D: np.ndarray) -> np.ndarray:
-        """Solid-angle pdf (n,) of the sky strategy (map and portals mixed) for D from x."""
+    def sky_pdf(self, x: np.ndarray, D: np.ndarray, n: np.ndarray | None = None) -> np.ndarray:
+        """Solid-angle pdf (n,) of the sky strategy (map and portals mixed) for D from x;
+        with normals n, of the portals' projected sampling that points with a normal use
+        (``Portals.sample_mixed``: sensors and first camera hits)."""
         p = (1 - self.q_portal) * self.sky.pdf(D) if self.q_portal < 1 else np.zeros(len(D))
         if self.portals is not None:
-            p = p + self.q_portal * self.portals.pdf(x, D)
+            p = p + self.q_portal * (self.portals.pdf(x, D) if n is None else
+                                     self.portals.pdf_mixed(x, n, D))
         return p
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.trace.rng import lane_keys, r2
-from daylum.trace.sampling import frame
+from daylum.trace.sampling import frame, pick_rescaled
 
 NG = 16                 # cells per side of the grid over the projected unit disk
 NBINS = NG * NG
@@ -88,11 +88,7 @@ def sample_disk(w: np.ndarray, ua, ub, usel):
     r = np.sqrt(ua)
     x = r * np.cos(2 * np.pi * ub)
     y = r * np.sin(2 * np.pi * ub)
-    c = np.cumsum(w, axis=1)
-    k = np.minimum((ua[:, None] >= c).sum(axis=1), NBINS - 1)
-    lo = np.where(k > 0, np.take_along_axis(c, np.maximum(k - 1, 0)[:, None], 1)[:, 0], 0.0)
-    hi = np.take_along_axis(c, k[:, None], 1)[:, 0]
-    a = np.clip((ua - lo) / np.maximum(hi - lo, 1e-300), 0.0, 1.0 - 1e-12)
+    k, a = pick_rescaled(np.cumsum(w, axis=1), ua)
     gi, gj = np.divmod(k, NG)
     x = np.where(guided, -1 + (gi + a) * 2 / NG, x)
     y = np.where(guided, -1 + (gj + ub) * 2 / NG, y)

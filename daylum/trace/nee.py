@@ -61,16 +61,6 @@ def spot_factor(mats, m, dist, flen=None):
     return (dist / (dist + f)) ** 2
 
 
-def _sky_density(lights, x, n, D):
-    """Density (k,) the sky directions D from x (normal n) were drawn with: the sky map
-    mixed with the portals' projected-solid-angle sampling."""
-    q = lights.q_portal
-    p = (1 - q) * lights.sky.pdf(D) if q < 1 else np.zeros(len(D))
-    if lights.portals is not None and q > 0:
-        p = p + q * lights.portals.pdf_mixed(x, n, D)
-    return p
-
-
 def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
     """Direct light at shading points (before the path throughput).
 
@@ -214,7 +204,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
             # MIS weights with the portals' solid-angle density (the one scattered rays
             # use), the estimate divided by the density the directions were drawn with
             pl = lights.sky_pdf(P[lanes], wi)
-            pa = _sky_density(lights, P[lanes], Ng[lanes], wi) if full else pl
+            pa = lights.sky_pdf(P[lanes], wi, Ng[lanes]) if full else pl
             fc, pb = evalf(wi, lanes)
             ok = (pl > 0) & (pa > 0)
             with np.errstate(divide="ignore", invalid="ignore"):

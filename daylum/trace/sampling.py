@@ -62,3 +62,13 @@ def mis(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         w = a2 / (a2 + pb * pb)
     return np.where(np.isfinite(w), w, np.where(np.isinf(pa), 1.0, 0.0))
+
+
+def pick_rescaled(c: np.ndarray, u: np.ndarray):
+    """Choose column k (m,) of the cumulative probabilities c (m, K) with uniforms u (m,),
+    and rescale u within k's share to a fresh uniform (m,) (so well-spread u stay well
+    spread in both)."""
+    k = np.minimum((u[:, None] >= c).sum(axis=1), c.shape[1] - 1)
+    lo = np.where(k > 0, np.take_along_axis(c, np.maximum(k - 1, 0)[:, None], 1)[:, 0], 0.0)
+    hi = np.take_along_axis(c, k[:, None], 1)[:, 0]
+    return k, np.clip((u - lo) / np.maximum(hi - lo, 1e-300), 0.0, 1.0 - 1e-12)
