@@ -88,20 +88,12 @@ def parse_gendaylit(argv: list[str], prog: str = "gendaylit") -> GendaylitOption
         elif c in "OgaomydtbR":
             val = opt.number(opt.take(argv, i, 1, prog)[0], prog, w)
             i += 1
-            if c == "O":
+            if opt.set_site(o, c, val):
+                pass
+            elif c == "O":
                 if int(val) not in (0, 1, 2):
                     raise UsageError(f"{prog}: -O must be 0, 1 or 2, got {val:g}")
                 o.output = int(val)
-            elif c == "g":
-                o.ground_reflectance = val
-            elif c == "a":
-                o.latitude = val
-            elif c == "o":
-                o.longitude = val
-            elif c == "m":
-                o.meridian = val
-            elif c == "y":
-                o.year = int(val)
             elif c == "d":
                 o.dew_point = val if -40 <= val <= 40 else DEFAULT_DEW_POINT
             # -t, -b and -R are read and ignored, as gendaylit does

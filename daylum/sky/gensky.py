@@ -105,18 +105,8 @@ def parse_gensky(argv: list[str], prog: str = "gensky") -> GenskyOptions:
         elif c in "tgaomy":
             val = opt.number(opt.take(argv, i, 1, prog)[0], prog, w)
             i += 1
-            if c == "t":
+            if not opt.set_site(o, c, val):  # -t
                 o.turbidity = val
-            elif c == "g":
-                o.ground_reflectance = val
-            elif c == "a":
-                o.latitude = val
-            elif c == "o":
-                o.longitude = val
-            elif c == "m":
-                o.meridian = val
-            else:
-                o.year = int(val)
         else:
             raise UsageError(f"{prog}: unknown option: {w}")
         i += 1

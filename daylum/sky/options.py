@@ -130,3 +130,18 @@ def take(argv: list[str], i: int, n: int, prog: str) -> list[str]:
     if i + n >= len(argv):
         raise UsageError(f"{prog}: option {argv[i]} needs {n} value{'s' if n > 1 else ''}")
     return argv[i + 1 : i + 1 + n]
+
+
+#: the site options gensky and gendaylit share: option letter -> options attribute
+SITE_OPTIONS = {"g": "ground_reflectance", "a": "latitude", "o": "longitude",
+                "m": "meridian", "y": "year"}
+
+
+def set_site(options, letter: str, value: float) -> bool:
+    """Set a site option (-g -a -o -m -y) on a gensky/gendaylit options object; False if
+    ``letter`` is not one of them."""
+    name = SITE_OPTIONS.get(letter)
+    if name is None:
+        return False
+    setattr(options, name, int(value) if name == "year" else value)
+    return True
