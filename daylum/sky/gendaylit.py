@@ -210,35 +210,27 @@ def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, war
             eps = pm.CLEARNESS_MAX - 0.001
         return eps, min(max(dl, pm.BRIGHTNESS_MIN), pm.BRIGHTNESS_MAX)
 
-    def check_irr(dn, dh):
+    def check(dn, dh, what, limit):
+        """gendaylit's checks of direct/diffuse values (what: irradiance or illuminance)."""
         if dn < 0:
-            warns.append("Warning: direct irradiance < 0. Using 0.0")
+            warns.append(f"Warning: direct {what} < 0. Using 0.0")
             dn = 0.0
         if dh < 0:
-            warns.append("Warning: diffuse irradiance < 0. Using 0.0")
+            warns.append(f"Warning: diffuse {what} < 0. Using 0.0")
             dh = 0.0
         if dn + dh == 0 and alt > 0:
-            warns.append("Warning: zero irradiance at sun altitude > 0, printing error sky")
+            warns.append(f"Warning: zero {what} at sun altitude > 0, printing error sky")
             raise _ErrorSky
-        if dn > pm.SOLAR_CONSTANT:
-            warns.append("Warning: direct irradiance exceeds solar constant")
+        if dn > limit:
+            warns.append(f"Warning: direct {what} exceeds solar constant")
             raise _ErrorSky
         return dn, dh
 
+    def check_irr(dn, dh):
+        return check(dn, dh, "irradiance", pm.SOLAR_CONSTANT)
+
     def check_ill(dn, dh):
-        if dn < 0:
-            warns.append("Warning: direct illuminance < 0. Using 0.0")
-            dn = 0.0
-        if dh < 0:
-            warns.append("Warning: diffuse illuminance < 0. Using 0.0")
-            dh = 0.0
-        if dn + dh == 0 and alt > 0:
-            warns.append("Warning: zero illuminance at sun altitude > 0, printing error sky")
-            raise _ErrorSky
-        if dn > pm.SOLAR_CONSTANT_LUX:
-            warns.append("Warning: direct illuminance exceeds solar constant")
-            raise _ErrorSky
-        return dn, dh
+        return check(dn, dh, "illuminance", pm.SOLAR_CONSTANT_LUX)
 
     def diff_eff(eps, dl):
         if math.isnan(eps):  # no light at all with the sun down: 0/0 clearness
