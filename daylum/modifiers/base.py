@@ -54,6 +54,20 @@ def transform(mod, start: int):
         raise fail(mod, f"bad transform {' '.join(words)}: {err}") from None
 
 
+def data_program(mod, path, start: int, ndim: int, functions: bool = False, files: int = 1):
+    """The function file ``path`` of a data-driven modifier, after checking that
+    ``sargs[start:]`` hold a coordinate for each of the data's ``ndim`` dimensions (an error
+    naming the modifier if not; ``functions``: the coordinates are functions, ``files``: how
+    many data files the message speaks of)."""
+    p = mod.prim
+    if len(p.sargs) < start + ndim:
+        data = "data files have" if files > 1 else "data file has"
+        kind = "functions" if functions else "expressions"
+        raise fail(mod, f"the {data} {ndim} dimensions but "
+                        f"{len(p.sargs) - start} coordinate {kind} are given")
+    return cal_program(mod, path)
+
+
 def rargs(mod) -> tuple[float, ...]:
     return tuple(float(x) for x in mod.prim.rargs)
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.modifiers.base import cal_program, fail, file_arg, rargs, to_local, transform
+from daylum.modifiers.base import data_program, fail, file_arg, rargs, to_local, transform
 
 
 def load_grid(mod, path):
@@ -49,10 +49,7 @@ class DataPattern:
         if any(g.ndim != ndim for g in self.grids):
             raise fail(mod, "the data files have different numbers of dimensions")
         start = 2 * ch + 1
-        if len(p.sargs) < start + ndim:
-            raise fail(mod, f"the data file has {ndim} dimensions but "
-                            f"{len(p.sargs) - start} coordinate expressions are given")
-        self.prog = cal_program(mod, file_arg(mod, ch))
+        self.prog = data_program(mod, file_arg(mod, ch), start, ndim)
         self.funcs = [self.prog.function(f) for f in p.sargs[:ch]]
         self.coords = [self.prog.evaluator(x) for x in p.sargs[start:start + ndim]]
         self.xf = transform(mod, start + ndim)

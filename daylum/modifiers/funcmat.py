@@ -27,7 +27,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.modifiers.base import cal_program, fail, file_arg, rargs, ray_env, to_local, transform
+from daylum.modifiers.base import (
+    cal_program,
+    data_program,
+    fail,
+    file_arg,
+    rargs,
+    ray_env,
+    to_local,
+    transform,
+)
 from daylum.modifiers.data import guarded, load_grid
 from daylum.trace.sampling import dot, frame, normalize
 
@@ -80,10 +89,7 @@ class FuncMaterial:
                 raise fail(mod, "needs 4 or more string arguments")
             self.grid = load_grid(mod, file_arg(mod, 0))
             nd = self.grid.ndim
-            if len(p.sargs) < 3 + nd:
-                raise fail(mod, f"the data file has {nd} dimensions but "
-                                f"{len(p.sargs) - 3} coordinate functions are given")
-            self.prog = cal_program(mod, file_arg(mod, 1))
+            self.prog = data_program(mod, file_arg(mod, 1), 3, nd, functions=True)
             self.func = self.prog.function(p.sargs[0])
             self.coords = [self.prog.function(x) for x in p.sargs[3:3 + nd]]
             self.xf = transform(mod, 3 + nd)

@@ -12,7 +12,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.modifiers.base import cal_program, fail, file_arg, rargs, to_local, transform
+from daylum.modifiers.base import (
+    cal_program,
+    data_program,
+    fail,
+    file_arg,
+    rargs,
+    to_local,
+    transform,
+)
 from daylum.modifiers.data import guarded, load_grid
 
 
@@ -36,10 +44,7 @@ class MixCoefficient:
                 raise fail(mod, "needs 6 or more string arguments")
             self.grid = load_grid(mod, file_arg(mod, 0))
             nd = self.grid.ndim
-            if len(p.sargs) < 5 + nd:
-                raise fail(mod, f"the data file has {nd} dimensions but "
-                                f"{len(p.sargs) - 5} coordinate expressions are given")
-            self.prog = cal_program(mod, file_arg(mod, 1))
+            self.prog = data_program(mod, file_arg(mod, 1), 5, nd)
             self.func = self.prog.function(p.sargs[2])
             self.coords = [self.prog.evaluator(x) for x in p.sargs[5:5 + nd]]
             self.xf = transform(mod, 5 + nd)

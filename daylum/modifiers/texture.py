@@ -15,6 +15,7 @@ import numpy as np
 
 from daylum.modifiers.base import (
     cal_program,
+    data_program,
     fail,
     file_arg,
     rargs,
@@ -60,10 +61,7 @@ class DataTexture:
             raise fail(mod, "needs 8 or more string arguments")
         self.grids = [load_grid(mod, file_arg(mod, k)) for k in range(3)]
         ndim = self.grids[0].ndim
-        if len(p.sargs) < 7 + ndim:
-            raise fail(mod, f"the data files have {ndim} dimensions but "
-                            f"{len(p.sargs) - 7} coordinate expressions are given")
-        self.prog = cal_program(mod, file_arg(mod, 3))
+        self.prog = data_program(mod, file_arg(mod, 3), 7, ndim, files=3)
         self.funcs = [self.prog.function(f) for f in p.sargs[:3]]
         self.coords = [self.prog.evaluator(x) for x in p.sargs[7:7 + ndim]]
         self.xf = transform(mod, 7 + ndim)

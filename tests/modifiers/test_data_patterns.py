@@ -163,3 +163,34 @@ def test_tilted_luminaire_vs_rtrace(luminaire, radiance):
         np.array([0.265, 0.670, 0.065]) * 179
     assert np.ptp(ref) > 0.5 * ref.max()
     assert np.all(close(res.lux, ref, res.lux_stderr, rel=0.01)), (res.lux, ref)
+
+
+@pytest.mark.parametrize("prim,message", [
+    ("void brightdata bd 4 g d2.dat pat.cal Px 0 0",
+     "the data file has 2 dimensions but 1 coordinate expressions are given"),
+    ("void colordata cd 8 g g g d2.dat d2.dat d2.dat pat.cal Px 0 0",
+     "the data file has 2 dimensions but 1 coordinate expressions are given"),
+    ("void texdata td 8 g g g d2.dat d2.dat d2.dat pat.cal Px 0 0",
+     "the data files have 2 dimensions but 1 coordinate expressions are given"),
+    ("void mixdata md 6 void void g d2.dat pat.cal Px 0 0",
+     "the data file has 2 dimensions but 1 coordinate expressions are given"),
+    ("void plasdata pd 4 g d2.dat pat.cal Dx 0 5 .5 .5 .5 0 0",
+     "the data file has 2 dimensions but 1 coordinate functions are given"),
+])
+def test_too_few_data_coordinates_name_the_modifier(tmp_path, prim, message):
+    """A data-driven modifier with fewer coordinates than its data has dimensions is an
+    error at its file:line (checked before its function file is read)."""
+    import daylum.scene
+    from daylum.errors import DaylumError
+    from daylum.trace.integrator import Context
+
+    kind, name = prim.split()[1:3]
+    if kind not in ("mixdata", "plasdata"):  # patterns and textures modify a material
+        prim += f"\n{name} plastic m 0 0 5 .5 .5 .5 0 0"
+        name = "m"
+    scene = SUN + prim + f"\n{name} polygon fl 0 0 12 -1 -1 0  6 -1 0  6 4 0  -1 4 0\n"
+    write(tmp_path, {"s.rad": scene, "d2.dat": DATA2, "pat.cal": "g(v) = v;\n"})
+    with pytest.raises(DaylumError) as ei:
+        Context(daylum.scene.load(tmp_path / "s.rad"))
+    msg = str(ei.value)
+    assert "s.rad:" in msg and message in msg, msg
