@@ -22,24 +22,9 @@ def split(L: Lanes, cond, fa, fb, ca=None, cb=None):
     known to be the constant ``ca``/``cb`` is filled in without making its lane set."""
     m = cond > 0
     if cb is not None:
-        ia = np.flatnonzero(m)
-        if len(ia) == 0:
-            return cb
-        if len(ia) == L.n:
-            return fa(L)
-        out = np.full(L.n, cb)
-        out[ia] = fa(L.sub(ia))
-        return out
+        return _fill(L, np.flatnonzero(m), fa, cb)
     if ca is not None:
-        nm = ~m
-        ib = np.flatnonzero(nm)
-        if len(ib) == 0:
-            return ca
-        if len(ib) == L.n:
-            return fb(L)
-        out = np.full(L.n, ca)
-        out[ib] = fb(L.sub(ib))
-        return out
+        return _fill(L, np.flatnonzero(~m), fb, ca)
     ia = np.flatnonzero(m)
     if len(ia) == L.n:
         return fa(L)
@@ -49,6 +34,18 @@ def split(L: Lanes, cond, fa, fb, ca=None, cb=None):
     out = np.empty(L.n)
     out[ia] = fa(L.sub(ia))
     out[ib] = fb(L.sub(ib))
+    return out
+
+
+def _fill(L: Lanes, idx, f, const):
+    """f on the lanes idx, the constant elsewhere (without a lane set when idx is all or
+    none of them)."""
+    if len(idx) == 0:
+        return const
+    if len(idx) == L.n:
+        return f(L)
+    out = np.full(L.n, const)
+    out[idx] = f(L.sub(idx))
     return out
 
 
