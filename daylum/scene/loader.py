@@ -206,6 +206,14 @@ class _Loader:
         if spec.ref_scope == "last":
             late.append((m, names))
             return
+        self._bind(m, names, defs, "defined before it")
+
+    def bind_late(self, late: list, defs: dict) -> None:
+        for m, names in late:
+            self._bind(m, names, defs, "defined anywhere in the scene")
+
+    def _bind(self, m: Modifier, names, defs: dict, where: str) -> None:
+        """m.refs: the modifiers named (None for void); an error if one is not ``where``."""
         refs = []
         for n in names:
             if n == "void":
@@ -214,23 +222,9 @@ class _Loader:
             r = defs.get(n)
             if r is None:
                 self.err(f"{m.prim.type} '{m.prim.id}' names modifier '{n}', which is not "
-                         "defined before it", m.prim)
+                         f"{where}", m.prim)
             refs.append(r)
         object.__setattr__(m, "refs", tuple(refs))
-
-    def bind_late(self, late: list, defs: dict) -> None:
-        for m, names in late:
-            refs = []
-            for n in names:
-                if n == "void":
-                    refs.append(None)
-                    continue
-                r = defs.get(n)
-                if r is None:
-                    self.err(f"{m.prim.type} '{m.prim.id}' names modifier '{n}', which is not "
-                             "defined anywhere in the scene", m.prim)
-                refs.append(r)
-            object.__setattr__(m, "refs", tuple(refs))
 
     def alias(self, rec: Alias, defs: dict, surface_names: set, index: int, late: list
               ) -> Modifier | None:
