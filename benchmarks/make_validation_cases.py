@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from daylum.sky.make import GLOWS
+
 OUT = Path(__file__).resolve().parent.parent / "scenes" / "validation"
 W = np.array([0.265, 0.670, 0.065])
 
@@ -249,27 +251,7 @@ void brightfunc skyfunc
 2 skybr skybright.cal
 0
 3 2 {Lz} {Lg}
-
-skyfunc glow sky_glow
-0
-0
-4 1 1 1 0
-
-sky_glow source sky
-0
-0
-4 0 0 1 180
-
-skyfunc glow ground_glow
-0
-0
-4 1 1 1 0
-
-ground_glow source ground
-0
-0
-4 0 0 -1 180
-"""
+""" + GLOWS
 
 BLACK = "void plastic black\n0\n0\n5 0 0 0 0 0\n"
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from daylum.sky.make import GLOWS
 from tests.trace.tracehelp import daylum_lux, rtrace_lux, write_scene
 
 
@@ -43,25 +44,7 @@ def test_gensky_skies_vs_rtrace(tmp_path, radiance, sky):
     """gensky skies (CIE overcast, intermediate, sunny with sun) on skybright.cal through
     daylum.cal: sensors up, tilted and vertical agree with rtrace -ab 1 (the overcast sky
     with -B 55.866 gives 10,000 lux horizontal, up to gensky's integration)."""
-    p = write_scene(tmp_path, f"""
-!gensky 6 21 10 {sky}
-skyfunc glow sky_glow
-0
-0
-4 1 1 1 0
-sky_glow source sky
-0
-0
-4 0 0 1 180
-skyfunc glow ground_glow
-0
-0
-4 1 1 1 0
-ground_glow source ground
-0
-0
-4 0 0 -1 180
-""")
+    p = write_scene(tmp_path, f"\n!gensky 6 21 10 {sky}\n" + GLOWS)
     pts = [[0, 0, 0, 0, 0, 1], [0, 0, 0, 0, -1, 0], [0, 0, 0, 0.5, 0.5, 0.7071], [0, 0, 0, 1, 0, 0]]
     lux, err = daylum_lux(p, pts, samples=4096)
     ref = rtrace_lux(radiance, p, pts, "-ab", "1", "-ad", "16384", "-aa", "0", "-as", "0",
