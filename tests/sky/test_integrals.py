@@ -10,6 +10,7 @@ import pytest
 from daylum.sky import luminance as lum
 from daylum.sky.gendaylit import compute_gendaylit, parse_gendaylit
 from daylum.sky.gensky import compute_gensky, parse_gensky
+from daylum.sky.make import GLOWS
 
 from .helpers import scene_args
 
@@ -114,8 +115,6 @@ def _trace_up(text: str, tmp_path, samples=16384):
     return float(res.rgb[0, 0]), float(res.rgb_stderr[0, 0])
 
 
-GLOWS = ("\nskyfunc glow sky_glow 0 0 4 1 1 1 0\nsky_glow source sky 0 0 4 0 0 1 180\n"
-         "skyfunc glow ground_glow 0 0 4 1 1 1 0\nground_glow source ground 0 0 4 0 0 -1 180\n")
 
 
 @pytest.mark.slow
