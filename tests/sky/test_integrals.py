@@ -115,8 +115,6 @@ def _trace_up(text: str, tmp_path, samples=16384):
     return float(res.rgb[0, 0]), float(res.rgb_stderr[0, 0])
 
 
-
-
 @pytest.mark.slow
 def test_tracer_gensky_overcast_sensor(tmp_path):
     """``!gensky -c`` through daylum's tracer: E = 7 pi Lz / 9 (Moon & Spencer) up to the
