@@ -54,13 +54,21 @@ class Program:
     def _local(self, name: str) -> str:
         return name if self.is_global else f"{name}`{self.ctx}"
 
-    def ref(self, name: str, line: int) -> str:
+    def _explicit(self, name: str) -> str | None:
+        """The key of a name whose scope is written out (`x local, x` global, x`ctx) or of
+        any name in the global context; None for a plain name in a file context."""
         if name.startswith("`"):
             return self._local(name[1:])
         if name.endswith("`"):
             return name[:-1]
         if "`" in name or self.is_global:
             return name
+        return None
+
+    def ref(self, name: str, line: int) -> str:
+        key = self._explicit(name)
+        if key is not None:
+            return key
         key = self._local(name)
         if key in self.declared:
             return key
@@ -71,12 +79,9 @@ class Program:
         return key
 
     def define(self, name: str, line: int, is_function: bool, file: str | None = None) -> str:
-        if name.startswith("`"):
-            return self._local(name[1:])
-        if name.endswith("`"):
-            return name[:-1]
-        if "`" in name or self.is_global:
-            return name
+        key = self._explicit(name)
+        if key is not None:
+            return key
         if name in self.bound_global:
             # as in Radiance, the lines above keep the global meaning; the lines below see
             # this file's own definition. Kept as a note (``Program.notes``)
