@@ -103,13 +103,14 @@ def shadow_mix(mats, m, D, N, from_glow, P, t, coefficients, surf=None):
 
     T = np.zeros((len(m), 3))
     mix = mats.kind[m] == kinds.MIXTURE
+    t = np.broadcast_to(np.asarray(t, float), (len(m),))
     plain = np.flatnonzero(~mix)
-    if len(plain):
-        T[plain] = coefficients(mats, m[plain], D[plain], N[plain], from_glow[plain])
+    if len(plain):  # with the hit data, which patterns and function materials need too
+        T[plain] = coefficients(mats, m[plain], D[plain], N[plain], from_glow[plain],
+                                P[plain], t[plain], None if surf is None else surf[plain])
     j = np.flatnonzero(mix)
     if len(j) == 0:
         return T
-    t = np.broadcast_to(np.asarray(t, float), (len(m),))
     for mid in np.unique(m[j]):
         s = j[m[j] == mid]
         coef, fore, back = mats.mixtures[mid]
@@ -172,3 +173,16 @@ def chain_colour(mats, chain, surf, P, D, N, T) -> np.ndarray:
     """Colour multiplier (k, 3) of a pattern chain at hits on surfaces surf (k,), instanced
     surfaces in their instance's coordinates (emitters: next-event and hit emission)."""
     return _evaluate(mats, chain, np.asarray(surf), P, D, N, T)[0]
+
+
+def material_colours(mats, m, P, D, N, T, surf=None) -> np.ndarray:
+    """Pattern colour multipliers (k, 3) of materials m (k,) at hits P, D, N, T (k rows),
+    surfaces in instances in their instance's coordinates when surf (k,) is given."""
+    mult = np.ones((len(m), 3))
+    for mid in np.unique(m):
+        chain = mats.chains[mid]
+        if chain:
+            s = np.flatnonzero(m == mid)
+            mult[s] = (chain.evaluate(P[s], D[s], N[s], T[s]) if surf is None else
+                       chain_colour(mats, chain, surf[s], P[s], D[s], N[s], T[s]))
+    return mult

@@ -21,7 +21,7 @@ from daylum.geometry.hits import offset_origins
 from daylum.materials import dielectric, glass, kinds
 from daylum.materials.ward import Lobes
 from daylum.modifiers.resolve import choose as choose_mixtures
-from daylum.modifiers.resolve import pattern_and_normal
+from daylum.modifiers.resolve import material_colours, pattern_and_normal
 from daylum.trace import antimatter
 from daylum.trace.emission import distant_hits, emitter_hits
 from daylum.trace.nee import nee
@@ -266,16 +266,9 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
 
 
 def _pattern(mats, m, i, H, S):
-    """Colour multipliers (len(i), 3) of the patterns on materials m[i] at the hits i."""
-    mult = np.ones((len(i), 3))
-    mm = m[i]
-    for mid in np.unique(mm):
-        chain = mats.chains[mid]
-        if chain:
-            sel = np.flatnonzero(mm == mid)
-            j = i[sel]
-            mult[sel] = chain.evaluate(H.P[j], S["d"][j], H.N[j], H.t[j])
-    return mult
+    """Colour multipliers (len(i), 3) of the patterns on materials m[i] at the hits i
+    (instanced surfaces in their instance's coordinates, as for every other material)."""
+    return material_colours(mats, m[i], H.P[i], S["d"][i], H.N[i], H.t[i], H.surf[i])
 
 
 def _shade_mirror(ctx, S, H, m, i, newS, keep, out, bounces):
@@ -299,8 +292,8 @@ def _shade_mirror(ctx, S, H, m, i, newS, keep, out, bounces):
 def _shade_glass(ctx, S, H, m, i, newS, keep, out, bounces):
     mats = ctx.mats
     D = S["d"][i]
-    col = mats.color[m[i]] * _pattern(mats, m, i, H, S)
-    T, R = glass.coefficients(col, mats.index[m[i]], dot(D, H.N[i]))
+    T, R = glass.coefficients(mats.color[m[i]], mats.index[m[i]], dot(D, H.N[i]))
+    T = T * _pattern(mats, m, i, H, S)  # as rtrace: patterns colour the transmission only
     lt, lr = T @ LUM, R @ LUM
     pt = np.where(lt + lr > 0, lt / np.maximum(lt + lr, 1e-300), 0.0)
     u = uniform(S["key"][i], S["seg"][i] * DIMS + 3000)

@@ -16,6 +16,7 @@ import numpy as np
 from daylum.geometry.hits import offset_origins
 from daylum.materials import glass, kinds
 from daylum.materials.ward import Lobes
+from daylum.modifiers.resolve import material_colours
 from daylum.trace.sampling import dot
 
 MAX_LAYERS = 12
@@ -45,9 +46,9 @@ def pass_coefficients(mats, m: np.ndarray, D: np.ndarray, N: np.ndarray, from_gl
         k = np.where(blocked, -1, mats.kind[m])
     T[(k == kinds.VOID) | (k == kinds.ANTIMATTER)] = 1.0
     g = np.flatnonzero(k == kinds.GLASS)
-    if len(g):
+    if len(g):  # patterns colour the transmission for shadow rays too (as in rtrace)
         tr, _ = glass.coefficients(mats.color[m[g]], mats.index[m[g]], dot(D[g], N[g]))
-        T[g] = tr
+        T[g] = tr * _colours(mats, m[g], D[g], N[g], P, t, surf, g)
     w = np.flatnonzero(k == kinds.WARD)
     if len(w):
         mw = m[w]
@@ -58,40 +59,45 @@ def pass_coefficients(mats, m: np.ndarray, D: np.ndarray, N: np.ndarray, from_gl
             n = N[w] * np.where(dot(D[w], N[w]) < 0, 1.0, -1.0)[:, None]
             lob = Lobes(mats.color[mw], mats.spec[mw], mats.au[mw], mats.av[mw], mats.trans[mw],
                         mats.tspec[mw], mats.metal[mw], None, n, -D[w])
-            T[w] = lob.cts
+            T[w] = lob.cts * _colours(mats, mw, D[w], n, P, t, surf, w)
     f = np.flatnonzero(k == kinds.FUNC)
     if len(f) and P is not None:
-        _func_pass(mats, m, f, D, N, P, t, T)
+        _func_pass(mats, m, f, D, N, P, t, surf, T)
     return T
 
 
-def _func_pass(mats, m, f, D, N, P, t, T):
+def _colours(mats, m, D, N, P, t, surf, rows):
+    """Pattern colours (len(rows), 3) of materials m at the shadow hits ``rows`` (ones when
+    the hit points are not given)."""
+    if P is None:
+        return np.ones((len(rows), 3))
+    return material_colours(mats, m, P[rows], D, N, t[rows], None if surf is None else
+                            surf[rows])
+
+
+def _func_pass(mats, m, f, D, N, P, t, surf, T):
     """Function/data materials that let shadow rays through (their ``shadow_pass``)."""
     fms = getattr(mats, "funcmats", {})
     for mid in np.unique(m[f]):
         fm = fms.get(int(mid))
         j = f[m[f] == mid]
         sp = getattr(fm, "shadow_pass", None)
+        n = np.where((dot(D[j], N[j]) < 0)[:, None], N[j], -N[j])
         if sp is not None:
             T[j] = sp(P[j], D[j], N[j], t[j])
-            if getattr(fm, "shadow_patterned", False) and mats.chains[int(mid)]:
-                n = np.where((dot(D[j], N[j]) < 0)[:, None], N[j], -N[j])
-                T[j] *= mats.chains[int(mid)].evaluate(P[j], D[j], n, t[j])
+            if getattr(fm, "shadow_patterned", False):
+                T[j] *= _colours(mats, m[j], D[j], n, P, t, surf, j)
         elif getattr(fm, "type", "") == "BRTDfunc":
-            T[j] = _brtd_pass(mats, int(mid), P[j], D[j], N[j], t[j])
+            T[j] = _brtd_pass(mats, int(mid), P[j], D[j], N[j], t[j], n,
+                              _colours(mats, m[j], D[j], n, P, t, surf, j))
 
 
-def _brtd_pass(mats, mid, P, D, N, t):
+def _brtd_pass(mats, mid, P, D, N, t, n, col):
     """BRTDfunc: its straight transmission expressions (rtrace lets shadow rays through with
     them, daylum clips negative values to 0; transfunc and transdata block shadow rays in
-    rtrace, so they do here too)."""
+    rtrace, so they do here too); n the normal facing the ray, col the pattern colour."""
     from daylum.modifiers.funcmat import FuncLobes
 
-    n = np.where((dot(D, N) < 0)[:, None], N, -N)
-    col = np.ones((len(D), 3))
-    chain = mats.chains[mid]
-    if chain:
-        col = chain.evaluate(P, D, n, t)
     lob = FuncLobes(mats.funcmats, np.full(len(D), mid), P, D, N, n, col)
     return np.maximum(lob.cts, 0.0)
 

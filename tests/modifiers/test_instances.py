@@ -62,3 +62,28 @@ l polygon p 0 0 12 -.1 -.1 0  -.1 .1 0  .1 .1 0  .1 -.1 0
     got, err = daylum_radiance(tmp_path, "d.rad", rays, samples=1)
     assert np.ptp(ref) > 0.3 * ref.max()
     assert np.all(close(got[:, 1], ref, err[:, 1], rel=0.005)), (got, ref)
+
+
+def test_patterned_glass_in_an_instance_matches_the_flat_scene(tmp_path):
+    """A patterned glass pane instanced with -t 3 0 0 lets through the same sky as the pane
+    written out by xform: the pattern (Px < 0: 0.2, else 1) runs in the pane's own
+    coordinates for glass too (it ran in world coordinates, giving 0.9 instead of 0.18 of
+    the sky at x = 2.5)."""
+    import daylum.scene
+    import daylum.trace
+
+    write(tmp_path, {
+        "pane.rad": "void brightfunc stripes 2 st stripe.cal 0 0\n"
+                    "stripes glass g 0 0 3 .9 .9 .9\n"
+                    "g polygon pane 0 0 12 -1 -1 1  1 -1 1  1 1 1  -1 1 1\n",
+        "stripe.cal": "st = if(Px, 1, 0.2);\n",
+        "flat.rad": "void glow sk 0 0 4 10 10 10 0\nsk source skyd 0 0 4 0 0 1 180\n"
+                    "!xform -t 3 0 0 pane.rad\n",
+        "inst.rad": "void glow sk 0 0 4 10 10 10 0\nsk source skyd 0 0 4 0 0 1 180\n"
+                    "void instance i 5 pane.rad -t 3 0 0 0 0\n"})
+    org = np.array([[2.5, 0, 0], [3.5, 0, 0]])
+    up = np.array([[0, 0, 1.0], [0, 0, 1.0]])
+    got = [daylum.trace.radiance(daylum.scene.load(tmp_path / f), org, up, samples=16,
+                                 workers=1).rgb[:, 0] for f in ("flat.rad", "inst.rad")]
+    assert np.allclose(got[0], got[1], rtol=1e-9)
+    assert got[0][0] < 0.3 * got[0][1]  # the dim stripe is seen at x = 2.5
