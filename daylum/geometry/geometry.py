@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
 from daylum.geometry.broad import BoxSet, nearest_per_lane
 from daylum.geometry.hits import Hits, offset_origins
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
 
 #: float32 unit roundoff
 U32 = 2.0**-24

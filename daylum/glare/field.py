@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.core.units import rgb_to_lux
 from daylum.errors import DataError
 from daylum.trace.camera import view_rays
 from daylum.trace.view import TYPES, View, parse_view_line
-from daylum.units import rgb_to_lux
 
 #: View types a glare evaluation accepts (fisheyes covering the half space in front).
 FISHEYE_TYPES = ("a", "h")

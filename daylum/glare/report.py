@@ -54,8 +54,8 @@ _COLOURS = np.array(
 def check_picture(path, field: Field, detection: Detection, view) -> None:
     """Write a picture of the field in grey with each glare source in a colour of the same
     luminance (evalglare -c)."""
+    from daylum.core.units import RGB_Y_WEIGHTS, WHITE_EFFICACY
     from daylum.picture import write_picture
-    from daylum.units import RGB_Y_WEIGHTS, WHITE_EFFICACY
 
     _, labels, _ = find_sources(field, detection)
     grey = field.luminance / WHITE_EFFICACY

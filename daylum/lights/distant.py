@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
+from daylum.core.sampling import pick_rescaled
+from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.errors import SceneError
 from daylum.materials import kinds
-from daylum.trace.sampling import pick_rescaled
 
 
 class DistantSet:
@@ -110,7 +111,7 @@ class SkyMap:
             glow = np.isin(src, distant.glow_idx) & (distant.maxrad[np.maximum(src, 0)] >= 0)
             src = np.where(glow, src, -1)
             Le = distant.emission(D2, np.zeros_like(D2), src)
-            lum += np.maximum(Le @ np.array([0.265, 0.670, 0.065]), 0)
+            lum += np.maximum(Le @ RGB_Y_WEIGHTS, 0)
         lum /= nsub
         has = lum > 0
         w = np.where(has, lum + 0.05 * (lum[has].mean() if has.any() else 0), 0.0)

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
+from daylum.core.sampling import dot, pick_rescaled, uniform_cone
 from daylum.materials import kinds
-from daylum.trace.sampling import dot, pick_rescaled, uniform_cone
 
 SAMPLEABLE = ("polygon", "mesh", "sphere", "bubble", "ring", "cone", "cup", "cylinder", "tube")
 #: the cone family and its front side (+1 outward, -1 inward)
@@ -173,7 +173,7 @@ class LocalSource:
         elif self.kind == "ring":
             r = np.sqrt(self.r0**2 + u1 * (self.r1**2 - self.r0**2))
             phi = 2 * np.pi * u2
-            from daylum.trace.sampling import frame
+            from daylum.core.sampling import frame
 
             nn = np.broadcast_to(self.n, (n, 3))
             ta, sa = frame(np.ascontiguousarray(nn))

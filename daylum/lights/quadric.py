@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.trace.sampling import dot, frame, uniform_cone
+from daylum.core.sampling import dot, frame, uniform_cone
 
 #: a hit on the source's own surface nearer than (1 - SELF_TOL) of the sampled distance hides
 #: the sampled point (inward cones and cylinders seen from outside their volume)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
 
 
 def _unit(v):

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.lights.distant import DistantSet, Portals, SkyMap
 from daylum.lights.local import SAMPLEABLE, LocalSource
 from daylum.materials import kinds
 
-LUM = np.array([0.265, 0.670, 0.065])
 #: with more local sources than this, one is chosen by power alone (not by distance)
 SPATIAL_MAX = 64
 

@@ -139,7 +139,7 @@ def _image_spread(prism, k, cen, d, n, e, frame, cosh) -> float:
     redirection k (at the centre cen): a redirection that spreads directions apart (solid
     angle grows) makes the image larger than the sun's disc, and light sampling must cover
     all of it (sampled directions outside the image find no sun and add nothing)."""
-    from daylum.trace.sampling import frame as basis
+    from daylum.core.sampling import frame as basis
 
     a = float(np.arccos(np.clip(cosh, -1.0, 1.0)))
     t, b = basis(d[None])

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot
 from daylum.errors import SceneError
-from daylum.trace.sampling import dot
 
 
 def compile_params(mod) -> dict:

@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
+from daylum.core.sampling import dot, frame, normalize
+from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.errors import SceneError
-from daylum.trace.sampling import dot, frame, normalize
 
 TINY = 1e-6
 FRESNEL_OFFSET = 0.00287989916
@@ -100,7 +101,7 @@ class Lobes:
             t = np.where(ok[:, None], u, t)
             s = np.where(ok[:, None], rows.cross(n, t), s)
         self.t, self.s = t, s
-        lum = np.array([0.265, 0.670, 0.065])
+        lum = RGB_Y_WEIGHTS
         w = np.column_stack([self.cd @ lum, self.cs @ lum, self.ctd @ lum, self.cts @ lum])
         w = np.maximum(w, 0.0)
         tot = w.sum(axis=1)

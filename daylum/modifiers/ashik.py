@@ -18,10 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot, frame, normalize
+from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.modifiers.base import fail
-from daylum.trace.sampling import dot, frame, normalize
-
-LUM = np.array([0.265, 0.670, 0.065])
 
 
 def _f5(x):

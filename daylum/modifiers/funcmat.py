@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot, frame, normalize
+from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.modifiers.base import (
     cal_program,
     data_program,
@@ -38,10 +40,8 @@ from daylum.modifiers.base import (
     transform,
 )
 from daylum.modifiers.data import guarded, load_grid
-from daylum.trace.sampling import dot, frame, normalize
 
 TYPES = ("plasfunc", "metfunc", "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc")
-LUM = np.array([0.265, 0.670, 0.065])
 
 
 class FuncMaterial:

@@ -30,9 +30,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot, normalize
+from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.modifiers.base import cal_program, fail, file_arg, rargs, ray_env, to_local, transform
 from daylum.modifiers.data import guarded
-from daylum.trace.sampling import dot, normalize
 
 LIGHT_FLIP = 1.0    # azimuth sign of the light direction's patch
 VIEW_FLIP = -1.0    # and of the view direction's (reversed)
@@ -316,7 +317,7 @@ class KlemsLobes:
         # a BSDF with a thickness hides its far side: rays hitting it there pass straight on
         self.cthru[self.hidden] = 1.0
         self.q[self.hidden] = 0.0
-        lum = self.cthru @ np.array([0.265, 0.670, 0.065])
+        lum = self.cthru @ RGB_Y_WEIGHTS
         self.pthru = np.where(lum > 0, np.clip(lum, 0.1, 0.9), 0.0)
         self.pthru[self.hidden] = 1.0
         self.prob = np.full((k, 2), 0.5)
@@ -362,7 +363,7 @@ class KlemsLobes:
         return fc, pdf
 
     def sample(self, u0, u1, u2):
-        from daylum.trace.sampling import frame
+        from daylum.core.sampling import frame
 
         t, s = frame(self.n)
         r = np.sqrt(u1)

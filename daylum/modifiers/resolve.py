@@ -61,7 +61,7 @@ def choose(mats, m: np.ndarray, D, H, keys, seg) -> np.ndarray:
 
 def _uniform(keys, seg, level):
     """Uniform numbers (n,) keyed by lane key, segment and nesting level (not by worker)."""
-    from daylum.trace.rng import _mix
+    from daylum.core.rng import _mix
 
     dim = (np.asarray(seg, np.int64) * 4096 + 3400 + level).astype(np.uint64)
     with np.errstate(over="ignore"):

@@ -33,11 +33,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot, frame, normalize
+from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.modifiers.base import cal_program, fail, file_arg, rargs, ray_env, to_local, transform
 from daylum.modifiers.data import guarded
-from daylum.trace.sampling import dot, frame, normalize
 
-LUM = np.array([0.265, 0.670, 0.065])
 FTINY = 1e-6
 FRESNEL_THRESHOLD = 0.017999
 

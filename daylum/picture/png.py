@@ -15,10 +15,9 @@ import os
 
 import numpy as np
 
+from daylum.core.units import RGB_Y_WEIGHTS as _LUM
 from daylum.errors import DataError
 from daylum.fileio import atomic_write
-
-_LUM = np.array([0.265, 0.670, 0.065])  # Radiance RGB primaries -> luminance weights
 
 
 def tonemap(rgb: np.ndarray, *, exposure: float | None = None, key: float = 0.18) -> np.ndarray:

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot
 from daylum.geometry.hits import offset_origins
 from daylum.materials import kinds
-from daylum.trace.sampling import dot
 
 
 def subtract_matrix(mats) -> np.ndarray | None:

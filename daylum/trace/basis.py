@@ -27,7 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-LUM = np.array([0.265, 0.670, 0.065])
+from daylum.core.units import RGB_Y_WEIGHTS as LUM
+
 #: patches per Tregenza row (12 deg bands from the horizon up), then the zenith cap
 TREGENZA = (30, 30, 24, 24, 18, 12, 6)
 #: a full sphere of radiance 1 (W/sr/m^2 in every channel): the basis sky
@@ -245,8 +246,8 @@ def basis_chunk(ctx, sensors, idx, passes, settings) -> np.ndarray:
     idx for the
     given pass numbers (each pass ``settings.batch`` paths; random streams as the grid's);
     with ``stage.sun``, the sensors' direct-sun factors (h, len(idx)) instead."""
+    from daylum.core.rng import sensor_streams
     from daylum.trace.integrator import trace_sensors
-    from daylum.trace.rng import sensor_streams
 
     ctx = basis_context(ctx)
     if settings.stage.sun is not None:
@@ -315,7 +316,7 @@ def sun_transmittance(ctx, sensors, dirs) -> np.ndarray:
     out = np.zeros((h, n), np.float32)
     if n == 0 or h == 0:
         return out
-    from daylum.trace.sampling import frame
+    from daylum.core.sampling import frame
 
     dirs = np.asarray(dirs, float)
     tu, tv = frame(dirs)

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from daylum.units import rgb_to_lux
+from daylum.core.units import rgb_to_lux
 
 
 def unsampled_glow_luminance(scene) -> float:

@@ -30,9 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.core.rng import lane_keys, uniform
+from daylum.core.sampling import cosine_hemisphere, dot
 from daylum.materials import kinds
-from daylum.trace.rng import lane_keys, uniform
-from daylum.trace.sampling import cosine_hemisphere, dot
 
 LUM = np.array([0.265, 0.670, 0.065])
 #: grids with at least this many sensors use the cache when ``cache`` is "auto"

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.geometry.hits import continue_origins
 from daylum.materials import kinds
 from daylum.trace.shadow import MAX_LAYERS, pass_coefficients
@@ -172,7 +173,7 @@ def unsampled_light(ctx, sensors):
 def _direct_lux(ctx, src, P, N, D, local, k=64):
     """Direct illuminance (m,) lux of one source at points P (m, 3) with normals N, nothing in
     the way: a sun (src its index) by its axis D, a local source by k samples per point."""
-    lum = 179.0 * np.array([0.265, 0.670, 0.065])
+    lum = 179.0 * RGB_Y_WEIGHTS
     if not local:
         ds = ctx.lights.distant
         Le = ds.emission(D, P, np.full(len(P), src))

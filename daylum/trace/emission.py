@@ -22,10 +22,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot, mis
 from daylum.materials import kinds
 from daylum.modifiers.resolve import chain_colour
 from daylum.trace.nee import ALL_SOURCES
-from daylum.trace.sampling import dot, mis
 
 
 def bent_mis_state(S: dict, newS: dict, i: np.ndarray, refl: np.ndarray) -> None:

@@ -13,9 +13,9 @@ import time
 
 import numpy as np
 
+from daylum.core.units import rgb_to_lux
 from daylum.trace.result import GridResult, RadianceResult
 from daylum.trace.settings import make_settings
-from daylum.units import rgb_to_lux
 
 CHUNK_LANES = 1 << 15  # paths traced together in one wavefront (2^16: +80 MB a process, no faster)
 PROGRESS_STEPS = 12  # chunks per round at least, when a progress bar is shown
@@ -27,8 +27,8 @@ def _sensor_chunk(ctx, sensors, idx, passes, settings):
     With a cache stage in ``settings.stage`` (``daylum.trace.cache``): probe points or record
     radii for rows idx, records' E_rest batch sums, or (gather) the batch sums with the
     sensors' use of the records: (sums, (sensor, record, lux weight) arrays)."""
+    from daylum.core.rng import sensor_streams
     from daylum.trace.integrator import trace_sensors
-    from daylum.trace.rng import sensor_streams
 
     stage = settings.stage
     if stage is not None and stage.kind == "basis":  # daylight coefficients (trace.basis)
@@ -352,8 +352,8 @@ def radiance(scene, org, dirs, ctx=None, tmax=None, irr_cache=None, **kw) -> Rad
     a ray with nothing closer than tmax is black. irr_cache : an IrradianceCache
     (``image_cache``) at which paths end at their first plain diffuse hit.
     """
+    from daylum.core.rng import lane_keys
     from daylum.trace.integrator import Context, trace_rays
-    from daylum.trace.rng import lane_keys
 
     settings = make_settings(**kw)
     t0 = time.perf_counter()

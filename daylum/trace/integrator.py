@@ -18,7 +18,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
+from daylum.core.rng import r2, uniform
+from daylum.core.sampling import cosine_hemisphere, dot, reflect
+from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.geometry.hits import offset_origins
 from daylum.materials import dielectric, glass, kinds
 from daylum.materials.ward import Lobes
@@ -27,10 +30,7 @@ from daylum.modifiers.resolve import material_colours, pattern_and_normal
 from daylum.trace import antimatter
 from daylum.trace.emission import bent_mis_state, distant_hits, emitter_hits
 from daylum.trace.nee import nee
-from daylum.trace.rng import r2, uniform
-from daylum.trace.sampling import cosine_hemisphere, dot, reflect
 
-LUM = np.array([0.265, 0.670, 0.065])
 DIMS = 4096  # random dimensions reserved per segment
 #: A camera ray is split at glass (both the reflected and the transmitted ray traced, as
 #: rpict does) at most this many times; later glass hits pick one branch at random.
@@ -526,7 +526,7 @@ def settings_rr(ctx) -> int:
 
 def _u(keys, base, k):
     with np.errstate(over="ignore"):
-        from daylum.trace.rng import _mix
+        from daylum.core.rng import _mix
 
         x = _mix(keys ^ _mix(base.astype(np.uint64) + np.uint64(k)))
     return (x >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
@@ -534,7 +534,7 @@ def _u(keys, base, k):
 
 def _nee_dims(ctx, H, idx, Ng, keys, seg, sub, full, anti=None):
     """NEE at hits idx with per-lane random streams offset by their segment number."""
-    from daylum.trace.rng import _mix
+    from daylum.core.rng import _mix
 
     with np.errstate(over="ignore"):
         k2 = _mix(keys ^ _mix(seg.astype(np.uint64) * np.uint64(0x9E3779B97F4A7C15)))

@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.rng import uniform
+from daylum.core.sampling import dot, uniform_cone
 from daylum.geometry.hits import continue_origins
 from daylum.materials import kinds
 from daylum.materials.mist import phase
-from daylum.trace.rng import uniform
-from daylum.trace.sampling import dot, uniform_cone
 
 #: surfaces a probe passes on its way to the next mist surface
 MAX_PROBE = 48

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.rng import r2, uniform
+from daylum.core.sampling import dot, mis, uniform_cone
 from daylum.geometry.hits import offset_origins
 from daylum.materials import kinds
-from daylum.trace.rng import r2, uniform
-from daylum.trace.sampling import dot, mis, uniform_cone
 from daylum.trace.shadow import reach, transmit
 
 #: up to this many local sources are all sampled at every vertex (else one, chosen by
@@ -71,7 +71,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
     P, Ng (m, 3) hit points and geometric normals; eps (m,) offsets; keys (m,) lane keys;
     dimbase : random dimension base of this vertex; evalf(wi, sel) -> (f|cos| (k, 3), bsdf
     pdf (k,)) for the lanes ``sel``; full : sample every local source once; qmc : optional
-    (seq, skey) for low-discrepancy light samples (see ``daylum.trace.rng.r2``); anti :
+    (seq, skey) for low-discrepancy light samples (see ``daylum.core.rng.r2``); anti :
     (m,) antimatter volume each point lies in (-1: none).
     Returns (m, 3) radiance-weighted contributions f |cos| Le T w / pdf.
     """

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.rng import uniform
 from daylum.geometry.hits import offset_origins
-from daylum.trace.rng import uniform
 
 #: random dimension (within a segment) of the choice between two redirections
 DIM_CHOICE = 3004

@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import dot
 from daylum.geometry.hits import offset_origins
 from daylum.materials import dielectric, glass, kinds
 from daylum.materials.ward import Lobes
 from daylum.modifiers.resolve import material_colours
-from daylum.trace.sampling import dot
 
 MAX_LAYERS = 12
 

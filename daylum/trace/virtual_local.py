@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.rng import uniform
 from daylum.geometry.hits import offset_origins
 from daylum.lights.virtual_prism import PrismLocal
 from daylum.materials import kinds
-from daylum.trace.rng import uniform
 from daylum.trace.shadow import reach, transmit
 
 #: up to this many (mirror, source) pairs are each sampled at every vertex; with more, one

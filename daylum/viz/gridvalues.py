@@ -222,7 +222,7 @@ def read_values(path: str | Path, *, quantity: str | None = None) -> GridValues:
         elif i_lux is not None:
             values, i_se = table[:, i_lux], _column(names, "lux_stderr")
         else:
-            from daylum.units import rgb_to_lux
+            from daylum.core.units import rgb_to_lux
 
             rgb = table[:, [names.index(c) for c in ("r", "g", "b")]]
             values, i_se = rgb_to_lux(rgb), None
@@ -235,7 +235,7 @@ def read_values(path: str | Path, *, quantity: str | None = None) -> GridValues:
         elif ncol == 2:
             values, stderr = table[:, 0], table[:, 1]
         elif ncol == 3:
-            from daylum.units import rgb_to_lux
+            from daylum.core.units import rgb_to_lux
 
             values = rgb_to_lux(table)
         else:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.units import RGB_Y_WEIGHTS, WHITE_EFFICACY
+from daylum.core.units import RGB_Y_WEIGHTS, WHITE_EFFICACY
 from daylum.viz.legend import add_legend
 from daylum.viz.palette import Scale
 

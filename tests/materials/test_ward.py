@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from daylum.core.sampling import normalize
 from daylum.materials.ward import Lobes
-from daylum.trace.sampling import normalize
 
 
 def _lobes(n, color, spec, au, av, trans=0.0, tspec=0.0, metal=False, theta=0.6):

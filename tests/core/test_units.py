@@ -1,6 +1,6 @@
 import numpy as np
 
-from daylum.units import RGB_Y_WEIGHTS, luminance_weights_from_primaries, rgb_to_lux
+from daylum.core.units import RGB_Y_WEIGHTS, luminance_weights_from_primaries, rgb_to_lux
 
 
 def test_lux_weights_match_radiance_primaries():

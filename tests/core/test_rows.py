@@ -1,9 +1,9 @@
-"""daylum.rows gives exactly numpy's axis=1 reductions (the tracer relies on equal bits)."""
+"""daylum.core.rows gives exactly numpy's axis=1 reductions (the tracer relies on equal bits)."""
 
 import numpy as np
 import pytest
 
-from daylum import rows
+from daylum.core import rows
 
 
 def _cases():

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum import rows
+from daylum.core import rows
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
