@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.rng import Dim, uniform
 from daylum.modifiers.base import fail, ray_env
 
 MAX_NESTING = 32
@@ -30,11 +31,11 @@ def mixture_row(builder, mod) -> dict:
                                                builder.add(refs[1]))}
 
 
-def choose(mats, m: np.ndarray, D, H, keys, seg) -> np.ndarray:
+def choose(mats, m: np.ndarray, D, H, keys) -> np.ndarray:
     """Material ids (n,) with every mixture replaced by its foreground or background.
 
-    m (n,) material ids at hits H (P, N, t), ray directions D (n, 3), random keys (n,) and
-    segment numbers (n,) for the per-lane choice."""
+    m (n,) material ids at hits H (P, N, t), ray directions D (n, 3), the hits' vertex keys
+    (n,) for the per-lane choice (``daylum.core.rng.segment_keys``)."""
     from daylum.materials import kinds
 
     mixtures = getattr(mats, "mixtures", None)
@@ -48,7 +49,7 @@ def choose(mats, m: np.ndarray, D, H, keys, seg) -> np.ndarray:
         if level == MAX_NESTING:
             mod = mats.mods[m[sel[0]]]
             raise fail(mod, f"mixtures nested more than {MAX_NESTING} deep")
-        u = _uniform(keys[sel], seg[sel], level)
+        u = uniform(keys[sel], Dim.MIXTURE, level)
         for mid in np.unique(m[sel]):
             j = sel[m[sel] == mid]
             coef, fore, back = mixtures[mid]
@@ -57,16 +58,6 @@ def choose(mats, m: np.ndarray, D, H, keys, seg) -> np.ndarray:
             c = _coef(mats, coef, H.surf[j], H.P[j], D[j], n, H.t[j])
             m[j] = np.where(u[np.searchsorted(sel, j)] < c, fore, back)
     return m
-
-
-def _uniform(keys, seg, level):
-    """Uniform numbers (n,) keyed by lane key, segment and nesting level (not by worker)."""
-    from daylum.core.rng import _mix
-
-    dim = (np.asarray(seg, np.int64) * 4096 + 3400 + level).astype(np.uint64)
-    with np.errstate(over="ignore"):
-        x = _mix(keys ^ _mix(dim))
-    return (x >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
 
 
 def pattern_and_normal(mats, m, i, H, D, n):

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from daylum.core.rng import lane_keys, uniform
+from daylum.core.rng import Dim, lane_keys, uniform
 from daylum.core.sampling import cosine_hemisphere, dot
 from daylum.materials import kinds
 
@@ -85,7 +85,8 @@ def _cosine_rays(ctx, rows, idx, seed, count):
     keys = lane_keys(seed, si, np.zeros_like(si), np.tile(np.arange(count), len(idx)))
     P = rows[si, :3]
     N = rows[si, 3:6]
-    d, _ = cosine_hemisphere(N, uniform(keys, 1), uniform(keys, 2))
+    d, _ = cosine_hemisphere(N, uniform(keys, Dim.CACHE_PROBE, 0, 0),
+                            uniform(keys, Dim.CACHE_PROBE, 0, 1))
     geom = ctx.geom
     return d, geom.intersect(offset_origins(P, N, geom.eps_at(P), d), d)
 

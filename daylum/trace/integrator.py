@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.core import rows
-from daylum.core.rng import r2, uniform
+from daylum.core.rng import Dim, r2, segment_keys, uniform
 from daylum.core.sampling import cosine_hemisphere, dot, reflect
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.geometry.hits import offset_origins
@@ -31,7 +31,6 @@ from daylum.trace import antimatter
 from daylum.trace.emission import bent_mis_state, distant_hits, emitter_hits
 from daylum.trace.nee import nee
 
-DIMS = 4096  # random dimensions reserved per segment
 #: A camera ray is split at glass (both the reflected and the transmitted ray traced, as
 #: rpict does) at most this many times; later glass hits pick one branch at random.
 MAX_GLASS_SPLITS = 3
@@ -89,22 +88,23 @@ def trace_sensors(ctx: Context, P, N, keys, settings, qmc=None,
     out = np.zeros((n, 3))
     geom = ctx.geom
     eps0 = geom.eps_at(P)
+    vk = segment_keys(keys, 0)
     if qmc is not None:
-        u1, u2 = r2(qmc[0], qmc[1], 0)
+        u1, u2 = r2(qmc[0], qmc[1], Dim.SENSOR_DIRECTION)
     else:
-        u1 = uniform(keys, 1)
-        u2 = uniform(keys, 2)
+        u1 = uniform(vk, Dim.SENSOR_DIRECTION, 0, 0)
+        u2 = uniform(vk, Dim.SENSOR_DIRECTION, 0, 1)
     evalf = _sensor_eval(N)
     if ctx.lights.diffusers is not None:
         d, cos, pd, w0, evalf = _towards_diffusers(ctx.lights.diffusers, P, N, u1, u2,
-                                                   uniform(keys, 5))
+                                                   uniform(vk, Dim.SENSOR_DIFFUSER))
     else:
         d, cos = cosine_hemisphere(N, u1, u2)
         pd = np.full(n, 1 / np.pi)
         w0 = np.full(n, np.pi)
     # next-event estimate at the sensor itself (every source once)
     if sensor_nee:
-        out += nee(ctx, P, N, eps0, keys, 0, evalf, full=True, qmc=qmc)
+        out += nee(ctx, P, N, eps0, vk, evalf, full=True, qmc=qmc)
         if getattr(ctx, "sky_basis", None) is not None:  # the sensor's own sky samples
             ctx.sky_basis.flush(np.arange(n), np.ones((n, 3)), direct=True)
     S = {
@@ -207,7 +207,7 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
         if mats.mists:  # participating media: extinction and in-scattering on the segment
             from daylum.trace.medium import advance
 
-            advance(ctx, S, h, out, DIMS)
+            advance(ctx, S, h, out)
         miss = ~h.hit
         if np.any(miss):
             distant_hits(ctx, _take(S, miss), out)
@@ -215,6 +215,7 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
         if len(hit) == 0:
             break
         S = _take(S, hit)
+        S["vkey"] = segment_keys(S["key"], S["seg"])  # every decision at these hits
         H = h.take(hit)
         m = mats.surf_mat[H.surf]
         if ctx.anti_sub is not None:
@@ -222,7 +223,7 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
                 geom, mats, ctx.anti_sub, m, S["d"], H, S["anti"])
             m = np.where(anti_pass, 0, m)  # passes straight on, like an invisible surface
         if mats.mixtures:  # mixtures of materials: one material per lane, before shading
-            m = choose_mixtures(mats, m, S["d"], H, S["key"], S["seg"])
+            m = choose_mixtures(mats, m, S["d"], H, S["vkey"])
         # emitters: illum seen from behind (or by camera rays) is its alternate material;
         # a mirror with an alternate material shows that material to every non-source ray
         k = mats.kind[m]
@@ -309,7 +310,7 @@ def _shade_glass(ctx, S, H, m, i, newS, keep, out, bounces, spawn=None):
     T = T * _pattern(mats, m, i, H, S)  # as rtrace: patterns colour the transmission only
     lt, lr = T @ LUM, R @ LUM
     pt = np.where(lt + lr > 0, lt / np.maximum(lt + lr, 1e-300), 0.0)
-    u = uniform(S["key"][i], S["seg"][i] * DIMS + 3000)
+    u = uniform(S["vkey"][i], Dim.GLASS)
     tr = u < pt
     split = np.zeros(len(i), bool)
     if spawn is not None and "splits" in S:
@@ -354,7 +355,7 @@ def _shade_dielectric(ctx, S, H, m, i, newS, keep, out, bounces):
     eta = np.where(entering, n_out / n_in, n_in / n_out)
     cosi = -dot(D, n)
     R, cost = dielectric.fresnel(np.clip(cosi, 0, 1), eta)
-    u = uniform(S["key"][i], S["seg"][i] * DIMS + 3001)
+    u = uniform(S["vkey"][i], Dim.DIELECTRIC)
     refl = u < R
     d = np.where(refl[:, None], reflect(D, n), dielectric.refract(D, n, eta, cost))
     d /= rows.norm(d)[:, None]
@@ -376,7 +377,7 @@ def _shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
     """prism1/prism2/direct1: the ray goes on redirected (``daylum.trace.redirect``)."""
     from daylum.trace.redirect import shade_prism
 
-    shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, DIMS)
+    shade_prism(ctx, S, H, m, i, newS, keep, out, bounces)
 
 
 def _shade_func(ctx, S, H, m, i, newS, keep, out, bounces):
@@ -409,7 +410,7 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
                     mats.tspec[mm], mats.metal[mm], udir, n, -D)
     depth = S["depth"][i]
     seg = S["seg"][i]
-    keys = S["key"][i]
+    keys = S["vkey"][i]
     lane = S["lane"][i]
     beta = S["beta"][i]
     done = np.zeros(len(i), bool)
@@ -428,10 +429,9 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
     if not np.any(cont):
         keep[i] = False
         return
-    base = seg * DIMS
-    u0 = _u(keys, base, 3100)
-    u1 = _u(keys, base, 3101)
-    u2 = _u(keys, base, 3102)
+    u0 = uniform(keys, Dim.SCATTER, 0, 0)
+    u1 = uniform(keys, Dim.SCATTER, 0, 1)
+    u2 = uniform(keys, Dim.SCATTER, 0, 2)
     wi, w, pdf, delta, passthru, ok = lob.sample(u0, u1, u2)
     nb = beta * w
     ok &= cont
@@ -445,7 +445,7 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
         r = rows.max3(nb) / S["beta0"][i]
         q = np.clip(r / RR_THRESHOLD, 0.05, 1.0)
         q = np.where(rr, q, 1.0)
-        ur = _u(keys, base, 3103)
+        ur = uniform(keys, Dim.ROULETTE)
         survive = ur < q
         ok &= survive | ~rr
         nb = nb / q[:, None]
@@ -524,21 +524,9 @@ def settings_rr(ctx) -> int:
     return getattr(ctx, "rr_depth", 3)
 
 
-def _u(keys, base, k):
-    with np.errstate(over="ignore"):
-        from daylum.core.rng import _mix
-
-        x = _mix(keys ^ _mix(base.astype(np.uint64) + np.uint64(k)))
-    return (x >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
-
-
-def _nee_dims(ctx, H, idx, Ng, keys, seg, sub, full, anti=None):
-    """NEE at hits idx with per-lane random streams offset by their segment number."""
-    from daylum.core.rng import _mix
-
-    with np.errstate(over="ignore"):
-        k2 = _mix(keys ^ _mix(seg.astype(np.uint64) * np.uint64(0x9E3779B97F4A7C15)))
-    return nee(ctx, H.P[idx], Ng, H.eps[idx], k2, 0, sub.evalf, full=full, anti=anti)
+def _nee_dims(ctx, H, idx, Ng, keys, sub, full, anti=None):
+    """NEE at hits idx with their vertex keys."""
+    return nee(ctx, H.P[idx], Ng, H.eps[idx], keys, sub.evalf, full=full, anti=anti)
 
 
 def _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j, full_weight=False):
@@ -552,7 +540,7 @@ def _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j, full_weight=False):
         s = np.flatnonzero(full == fl)
         if len(s):
             jj = j[s]
-            c[s] = _nee_dims(ctx, H, i[jj], Ng[jj], keys[jj], seg[jj],
+            c[s] = _nee_dims(ctx, H, i[jj], Ng[jj], keys[jj],
                              _SubLobes(lob, jj, full_weight), fl, S["anti"][i[jj]])
             if getattr(ctx, "sky_basis", None) is not None:  # sky samples of these paths
                 ctx.sky_basis.flush(S["lane"][i[jj]], S["beta"][i[jj]], direct=False)

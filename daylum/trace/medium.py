@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.rng import uniform
+from daylum.core.rng import Dim, segment_keys, uniform
 from daylum.core.sampling import dot, uniform_cone
 from daylum.geometry.hits import continue_origins
 from daylum.materials import kinds
@@ -134,7 +134,7 @@ def _sources(ctx, mid: int, mask: int = 0):
     return cache[(mid, mask)]
 
 
-def advance(ctx, S: dict, h, out: np.ndarray, dims: int) -> None:
+def advance(ctx, S: dict, h, out: np.ndarray) -> None:
     """Apply the medium to the segments just intersected (hits h of the lanes S): in-scattered
     light into ``out``, extinction into S["beta"], and S["med"] updated at mist surfaces."""
     mats = ctx.mats
@@ -151,7 +151,7 @@ def advance(ctx, S: dict, h, out: np.ndarray, dims: int) -> None:
                 j = jm[msrc[jm] == mask]
                 t = h.t[j]
                 _inscatter(ctx, S, j, np.where(np.isfinite(t), t, _far(ctx)), int(mid), out,
-                           dims, int(mask))
+                           int(mask))
         with np.errstate(invalid="ignore", over="ignore"):
             att = np.exp(-np.outer(h.t[jm], mist.ext))
         S["beta"][jm] *= np.where(np.isnan(att), 0.0, att)
@@ -201,7 +201,7 @@ def _far(ctx) -> float:
     return float(np.linalg.norm(np.asarray(hi) - np.asarray(lo))) + 1.0
 
 
-def _inscatter(ctx, S, j, t, mid, out, dims, mask=0) -> None:
+def _inscatter(ctx, S, j, t, mid, out, mask=0) -> None:
     """Single scattering of mist mid's sources (and those of the source-only mists in bit mask
     ``mask``) into the segments (length t) of lanes j."""
     from daylum.trace.nee import local_emission, spot_factor
@@ -212,9 +212,8 @@ def _inscatter(ctx, S, j, t, mid, out, dims, mask=0) -> None:
     loc, far = _sources(ctx, mid, mask)
     if not loc and not far:
         return
-    keys = S["key"][j]
-    base = S["seg"][j].astype(np.uint64) * np.uint64(dims) + np.uint64(3600)
-    u = [uniform(keys ^ base, k) for k in range(4)]
+    keys = segment_keys(S["key"][j], S["seg"][j])
+    u = [uniform(keys, Dim.MEDIUM, 0, k) for k in range(4)]
     em = max(float(mist.ext.mean()), 1e-12)
     q = -np.expm1(-em * t)  # P(s < t) for the exponential density
     s = -np.log1p(-u[0] * q) / em

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.rng import r2, uniform
+from daylum.core.rng import Dim, r2, uniform
 from daylum.core.sampling import dot, mis, uniform_cone
 from daylum.geometry.hits import offset_origins
 from daylum.materials import kinds
@@ -24,11 +24,12 @@ ALL_SOURCES = 2
 SPOT_FOCAL = True
 
 
-def _pair(keys, lanes, base, qmc):
-    """Two uniform arrays for the lanes: low-discrepancy when qmc is given."""
+def _pair(keys, lanes, dim: Dim, index: int, qmc, comp: int = 0):
+    """Components comp, comp + 1 of decision (dim, index) for the lanes: low-discrepancy when
+    qmc is given."""
     if qmc is None:
-        return uniform(keys[lanes], base), uniform(keys[lanes], base + 1)
-    return r2(qmc[0][lanes], qmc[1][lanes], base + 1)
+        return uniform(keys[lanes], dim, index, comp), uniform(keys[lanes], dim, index, comp + 1)
+    return r2(qmc[0][lanes], qmc[1][lanes], dim, index, comp)
 
 
 def local_emission(mats, src, wi, dist, y, ny):
@@ -65,11 +66,11 @@ def spot_factor(mats, m, dist, flen=None):
     return (dist / (dist + f)) ** 2
 
 
-def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
+def nee(ctx, P, Ng, eps, keys, evalf, full: bool, qmc=None, anti=None):
     """Direct light at shading points (before the path throughput).
 
-    P, Ng (m, 3) hit points and geometric normals; eps (m,) offsets; keys (m,) lane keys;
-    dimbase : random dimension base of this vertex; evalf(wi, sel) -> (f|cos| (k, 3), bsdf
+    P, Ng (m, 3) hit points and geometric normals; eps (m,) offsets; keys (m,) the vertex keys
+    (``daylum.core.rng.segment_keys``); evalf(wi, sel) -> (f|cos| (k, 3), bsdf
     pdf (k,)) for the lanes ``sel``; full : sample every local source once; qmc : optional
     (seq, skey) for low-discrepancy light samples (see ``daylum.core.rng.r2``); anti :
     (m,) antimatter volume each point lies in (-1: none).
@@ -87,7 +88,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
         if full or nl <= ALL_SOURCES:
             plan = [(i, np.arange(m), np.ones(m)) for i in range(nl)]
         else:
-            u = uniform(keys, dimbase + 1)
+            u = uniform(keys, Dim.LOCAL_PICK)
             probs = lights.select_probs(P)
             cdf = np.cumsum(probs, axis=1)
             pick = np.minimum((u[:, None] >= cdf).sum(axis=1), nl - 1)
@@ -101,9 +102,8 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
                     plan.append((i, ln, psel_all[ln]))
         for i, lanes, psel in plan:
             src = lights.local[i]
-            base = dimbase + 8 + 4 * (i if len(plan) > 1 else 0)
-            u1, u2 = _pair(keys, lanes, base, qmc)
-            u3 = uniform(keys[lanes], base + 2)
+            u1, u2 = _pair(keys, lanes, Dim.LOCAL_SOURCE, i, qmc)
+            u3 = uniform(keys[lanes], Dim.LOCAL_SOURCE, i, 2)
             x = P[lanes]
             wi, dist, pdf, y, ny = src.sample(x, u1, u2, u3)
             Le = local_emission(mats, src, wi, dist, y, ny)
@@ -129,8 +129,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
     # ---- distant light sources (sun)
     dist_set = lights.distant
     for j, s in enumerate(lights.suns):
-        base = dimbase + 200 + 2 * j
-        u1, u2 = _pair(keys, np.arange(m), base, qmc)
+        u1, u2 = _pair(keys, np.arange(m), Dim.SUN, j, qmc)
         axis = np.broadcast_to(dist_set.dirs[s], (m, 3)).copy()
         cosmax = np.full(m, dist_set.cosh[s])
         wi = uniform_cone(axis, cosmax, u1, u2)
@@ -153,8 +152,7 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
         lanes = np.flatnonzero(v.usable(P))
         if len(lanes) == 0:
             continue
-        base = dimbase + 400 + 2 * j
-        u1, u2 = _pair(keys, lanes, base, qmc)
+        u1, u2 = _pair(keys, lanes, Dim.VIRTUAL_SUN, j, qmc)
         axis = np.broadcast_to(v.dir, (len(lanes), 3)).copy()
         cone = dist_set.cosh[v.sun] if getattr(v, "spread", None) is None else v.spread
         wi = uniform_cone(axis, np.full(len(lanes), cone), u1, u2)
@@ -182,21 +180,21 @@ def nee(ctx, P, Ng, eps, keys, dimbase, evalf, full: bool, qmc=None, anti=None):
     if getattr(lights, "virtual_local", None):  # local sources in planar mirrors, prisms
         from daylum.trace.virtual_local import virtual_local_nee
 
-        virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out)
+        virtual_local_nee(ctx, P, Ng, eps, keys, evalf, qmc, out)
 
     # ---- the glowing sky: tabulated map mixed with window portals
     if lights.sky is not None:
-        base = dimbase + 300
-        u0 = uniform(keys, base)
-        u1 = uniform(keys, base + 1)
-        u2, u3 = _pair(keys, np.arange(m), base + 2, qmc)
+        u0 = uniform(keys, Dim.SKY, 0, 0)
+        u1 = uniform(keys, Dim.SKY, 0, 1)
+        u2, u3 = _pair(keys, np.arange(m), Dim.SKY, 0, qmc, comp=2)
         wi = lights.sky.sample(u1, u2, u3)
         if lights.portals is not None:
             use_p = u0 < lights.q_portal
             if np.any(use_p):
                 if full:  # sensors and first camera hits: projected-solid-angle portals
                     wi[use_p] = lights.portals.sample_mixed(
-                        P[use_p], Ng[use_p], u2[use_p], u3[use_p], uniform(keys[use_p], base + 5))
+                        P[use_p], Ng[use_p], u2[use_p], u3[use_p],
+                        uniform(keys[use_p], Dim.SKY, 0, 4))
                 else:
                     wi[use_p] = lights.portals.sample(P[use_p], u2[use_p], u3[use_p])
         src = dist_set.which(wi)

@@ -15,14 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.rng import uniform
+from daylum.core.rng import Dim, uniform
 from daylum.geometry.hits import offset_origins
 
-#: random dimension (within a segment) of the choice between two redirections
-DIM_CHOICE = 3004
 
-
-def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, dims):
+def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
     """Redirect the lanes i (hits H, materials m) of state S into newS; keep marks survivors."""
     mats = ctx.mats
     nsurf = len(ctx.geom.surfaces)
@@ -43,7 +40,7 @@ def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces, dims):
                 coefs[sel, k] = c
                 dirs[sel, k] = d
     tot = coefs.sum(axis=1)
-    u = uniform(S["key"][i], S["seg"][i] * dims + DIM_CHOICE)
+    u = uniform(S["vkey"][i], Dim.REDIRECT)
     k = (u * tot >= coefs[:, 0]).astype(int)
     d = dirs[np.arange(len(i)), k]
     ok = tot > 0

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.rng import uniform
+from daylum.core.rng import Dim, uniform
 from daylum.geometry.hits import offset_origins
 from daylum.lights.virtual_prism import PrismLocal
 from daylum.materials import kinds
@@ -31,7 +31,7 @@ from daylum.trace.shadow import reach, transmit
 ALL_PAIRS = 8
 
 
-def virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out) -> None:
+def virtual_local_nee(ctx, P, Ng, eps, keys, evalf, qmc, out) -> None:
     """Add (in place, ``out`` (m, 3)) the light of local sources through planar mirrors."""
     from daylum.trace.nee import _pair, local_emission, spot_factor
 
@@ -44,7 +44,7 @@ def virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out) -> None:
     if K <= ALL_PAIRS:
         plan = [(j, np.arange(m), 1.0) for j in range(K)]
     else:
-        pick = np.minimum((uniform(keys, dimbase + 500) * K).astype(int), K - 1)
+        pick = np.minimum((uniform(keys, Dim.VIRTUAL_LOCAL_PICK) * K).astype(int), K - 1)
         plan = [(j, np.flatnonzero(pick == j), float(K)) for j in np.unique(pick)]
     for j, lanes, inv_p in plan:
         v = vl[j]
@@ -52,9 +52,8 @@ def virtual_local_nee(ctx, P, Ng, eps, keys, dimbase, evalf, qmc, out) -> None:
         if len(lanes) == 0:
             continue
         src = lights.local[v.src]
-        base = dimbase + 600 + 4 * (j if K <= ALL_PAIRS else 0)
-        u1, u2 = _pair(keys, lanes, base, qmc)
-        u3 = uniform(keys[lanes], base + 2)
+        u1, u2 = _pair(keys, lanes, Dim.VIRTUAL_LOCAL, j, qmc)
+        u3 = uniform(keys[lanes], Dim.VIRTUAL_LOCAL, j, 2)
         if isinstance(v, PrismLocal):
             _through_prism(ctx, v, src, lanes, inv_p, P, Ng, eps, (u1, u2, u3), evalf, out)
             continue
