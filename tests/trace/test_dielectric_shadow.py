@@ -178,7 +178,7 @@ def test_grid_names_sensors_and_widens_errors(tmp_path, capsys):
         ln.startswith("#") for ln in out.read_text().splitlines()), ndmin=2)
     d = np.array([0.3, 0.2, 0.9]) / np.linalg.norm([0.3, 0.2, 0.9])
     sun = 179 * 1e6 * 2 * np.pi * (1 - np.cos(np.radians(0.25))) * d[2]
-    assert np.all(rows[:, 7] >= sun / np.sqrt(12) * (1 - 1e-9))
+    assert np.all(rows[:, 7] >= sun / np.sqrt(12) - 0.005)  # the file rounds to 0.01
     assert main(["grid", str(p), "-p", str(pts), "--samples", "64", "--workers", "1",
                  "-o", str(out)]) == 0
     assert "sensors 1, 2 (of 2) did not reach the 1 % target error" in capsys.readouterr().err
