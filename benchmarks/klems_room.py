@@ -28,8 +28,9 @@ LIGHT = ("void glow skyglow 0 0 4 10 10 10 0\nskyglow source sky 0 0 4 0 0 1 180
 
 
 def _glazing(kind, width):
-    from tests.modifiers.klems_xml import patch_centres, write_klems
     from tests.modifiers.test_klems_room import _room
+
+    from tests.materials.klems_xml import patch_centres, write_klems
 
     c = patch_centres()
     ang = np.degrees(np.arccos(np.clip(c @ c.T, -1, 1)))
@@ -53,7 +54,7 @@ def _rtrace():
 
 
 def _daylum(q):
-    import daylum.modifiers.klems as klems
+    import daylum.materials.klems as klems
     import daylum.scene
     import daylum.trace
 

@@ -10,8 +10,8 @@ LIGHT = 6
 SPOT = 7
 GLOW = 8
 ILLUM = 9
-MIXTURE = 10    # a mixture of materials: resolved per lane before shading (modifiers.resolve)
-FUNC = 11       # plasfunc, metfunc, transfunc, *data, BRTDfunc (modifiers.funcmat)
+MIXTURE = 10    # a mixture of materials: resolved per lane before shading (materials.resolve)
+FUNC = 11       # plasfunc, metfunc, transfunc, *data, BRTDfunc (materials.funcmat)
 PRISM = 12      # prism1, prism2, direct1: light redirection (materials.prism)
 MIST = 13       # mist: boundary of a participating medium, rays pass (materials.mist)
 

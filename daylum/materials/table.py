@@ -12,7 +12,7 @@ import numpy as np
 
 from daylum.errors import SceneError
 from daylum.materials import dielectric, glass, kinds, mirror, ward
-from daylum.materials.patterns import PatternChain, compile_between, compile_chain
+from daylum.modifiers.patterns import PatternChain, compile_between, compile_chain
 
 FUNCMAT_TYPES = ("plasfunc", "metfunc", "transfunc", "plasdata", "metdata", "transdata",
                  "BRTDfunc", "ashik2", "BSDF", "aBSDF", "WGMDfunc")
@@ -154,7 +154,7 @@ class _Builder:
                 refs = getattr(mod, "refs", ()) or ()
                 row["alt"] = self.add(refs[0]) if refs and refs[0] is not None else 0
         elif mod.spec.role == "mixture":
-            from daylum.modifiers.resolve import mixture_row
+            from daylum.materials.resolve import mixture_row
 
             row.update(mixture_row(self, mod))
         elif t in PRISM_TYPES:
@@ -162,7 +162,7 @@ class _Builder:
 
             row.update(prism_params(mod))
         elif t in FUNCMAT_TYPES:
-            from daylum.modifiers.funcmat import compile_material
+            from daylum.materials.funcmat import compile_material
 
             row.update(compile_material(mod))
         elif t in kinds.FUNCTION_TYPES:

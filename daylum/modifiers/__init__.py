@@ -3,7 +3,7 @@
 ``compile_modifier(mod)`` gives an object with ``apply(env, acc)`` (see
 :mod:`daylum.modifiers.base`); ``compile_list(mod)`` compiles ``mod`` and its modifiers
 outward (the order Radiance applies them); ``apply_list`` runs such a list. Mixtures of
-materials are resolved per lane before shading by :mod:`daylum.modifiers.resolve`.
+materials are resolved per lane before shading by :mod:`daylum.materials.resolve`.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def compile_modifier(mod):
 
         return compile_spectral(mod)
     if t in ("brightfunc", "colorfunc"):
-        from daylum.materials.patterns import _FuncPattern
+        from daylum.modifiers.patterns import _FuncPattern
 
         return _Wrapped(_FuncPattern(mod))
     p = mod.prim

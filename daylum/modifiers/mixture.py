@@ -4,7 +4,7 @@ The coefficient of the foreground (the background gets 1 - coef) is computed per
 to 0..1. A mixture of patterns/textures blends their colour multipliers and perturbations (as
 Radiance); a mixture of materials is resolved before shading by choosing the foreground with
 probability coef on each lane (an unbiased estimate of Radiance's blend), so no material calls
-another (``daylum.modifiers.resolve``). Foreground and background are the last definitions of
+another (``daylum.materials.resolve``). Foreground and background are the last definitions of
 their names (``Modifier.refs``, loops reported by the scene loader).
 """
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from daylum.core.sampling import dot, mis
 from daylum.materials import kinds
-from daylum.modifiers.resolve import chain_colour
+from daylum.materials.resolve import chain_colour
 from daylum.trace.nee import ALL_SOURCES
 
 

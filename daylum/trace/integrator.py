@@ -24,9 +24,9 @@ from daylum.core.sampling import cosine_hemisphere, dot, reflect
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.geometry.hits import offset_origins
 from daylum.materials import dielectric, glass, kinds
+from daylum.materials.resolve import choose as choose_mixtures
+from daylum.materials.resolve import material_colours, pattern_and_normal
 from daylum.materials.ward import Lobes
-from daylum.modifiers.resolve import choose as choose_mixtures
-from daylum.modifiers.resolve import material_colours, pattern_and_normal
 from daylum.trace import antimatter
 from daylum.trace.emission import bent_mis_state, distant_hits, emitter_hits
 from daylum.trace.nee import nee
@@ -382,7 +382,7 @@ def _shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
 
 def _shade_func(ctx, S, H, m, i, newS, keep, out, bounces):
     """Function/data materials: the normal-material path with their own lobes."""
-    from daylum.modifiers.funcmat import lobes
+    from daylum.materials.funcmat import lobes
 
     _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=lobes)
 

@@ -41,7 +41,7 @@ def local_emission(mats, src, wi, dist, y, ny):
     front = dot(wi, ny) < 0
     f = np.flatnonzero(front)
     if chain and len(f):  # in the instance's coordinates for an instanced emitter
-        from daylum.modifiers.resolve import chain_colour
+        from daylum.materials.resolve import chain_colour
 
         # only where light leaves: seen edge-on or from behind a source gives none, and its
         # pattern is not evaluated there (source.cal's flatcorr divides by Rdot = 0)

@@ -19,8 +19,8 @@ import numpy as np
 from daylum.core.sampling import dot
 from daylum.geometry.hits import offset_origins
 from daylum.materials import dielectric, glass, kinds
+from daylum.materials.resolve import material_colours
 from daylum.materials.ward import Lobes
-from daylum.modifiers.resolve import material_colours
 
 MAX_LAYERS = 12
 
@@ -33,7 +33,7 @@ def pass_coefficients(mats, m: np.ndarray, D: np.ndarray, N: np.ndarray, from_gl
     is a mixture."""
     if P is not None and getattr(mats, "mixtures", None) and \
             np.any(mats.kind[m] == kinds.MIXTURE):
-        from daylum.modifiers.resolve import shadow_mix
+        from daylum.materials.resolve import shadow_mix
 
         return shadow_mix(mats, m, D, N, from_glow, P, t, pass_coefficients, surf)
     T = np.zeros((len(m), 3))
@@ -99,7 +99,7 @@ def _brtd_pass(mats, mid, P, D, N, t, n, col):
     """BRTDfunc: its straight transmission expressions (rtrace lets shadow rays through with
     them, daylum clips negative values to 0; transfunc and transdata block shadow rays in
     rtrace, so they do here too); n the normal facing the ray, col the pattern colour."""
-    from daylum.modifiers.funcmat import FuncLobes
+    from daylum.materials.funcmat import FuncLobes
 
     lob = FuncLobes(mats.funcmats, np.full(len(D), mid), P, D, N, n, col)
     return np.maximum(lob.cts, 0.0)

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tests.materials.klems_xml import N, patch_centres, projected_solid_angles, write_klems
 from tests.modifiers.helpers import write
-from tests.modifiers.klems_xml import N, patch_centres, projected_solid_angles, write_klems
 
 OMEGA_SUN = 2 * np.pi * (1 - np.cos(np.radians(0.25)))
 WINDOW = "m polygon p 0 0 12 -30 -30 0  30 -30 0  30 30 0  -30 30 0\n"
@@ -123,7 +123,7 @@ def test_peaked_window_under_uniform_sky_closed_form(tmp_path, radiance, mat):
     """Uniform sky L over a large horizontal window with a peaked Klems matrix f(l, v): the
     sensor below gets E = L sum_v sum_l f(l, v) omega_l omega_v (omega: projected solid
     angles), whether the peak passes straight (aBSDF) or scatters (BSDF); rtrace -ab 2 too."""
-    from tests.modifiers.klems_xml import projected_solid_angles as psa
+    from tests.materials.klems_xml import projected_solid_angles as psa
 
     m = _blurred(9.0, 0.05)
     write_klems(tmp_path / "b.xml", {"Transmission Front": m, "Transmission Back": m.T})

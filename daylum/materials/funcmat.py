@@ -250,26 +250,26 @@ def compile_material(mod) -> dict:
     from daylum.materials import kinds
 
     if mod.prim.type in ("BSDF", "aBSDF"):
-        from daylum.modifiers.bsdf import data_form, refuse
+        from daylum.materials.bsdf import data_form, refuse
 
         if data_form(file_arg(mod, 0)).startswith("Klems"):
-            from daylum.modifiers.klems import KlemsMaterial
+            from daylum.materials.klems import KlemsMaterial
 
             fm = KlemsMaterial(mod)
             return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
         refuse(mod)
     if mod.prim.type == "WGMDfunc":
-        from daylum.materials.patterns import PatternChain
-        from daylum.modifiers.wgmd import WGMDMaterial
+        from daylum.materials.wgmd import WGMDMaterial
+        from daylum.modifiers.patterns import PatternChain
 
         fm = WGMDMaterial(mod)   # evaluates its own modifiers (unturned normal, per component)
         return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color, "chain": PatternChain([])}
     if mod.prim.type == "aBSDF":
-        from daylum.modifiers.bsdf import refuse
+        from daylum.materials.bsdf import refuse
 
         refuse(mod)
     if mod.prim.type == "ashik2":
-        from daylum.modifiers.ashik import AshikMaterial
+        from daylum.materials.ashik import AshikMaterial
 
         fm = AshikMaterial(mod)
         return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
@@ -279,8 +279,8 @@ def compile_material(mod) -> dict:
 def lobes(mats, mm, i, H, D, n, col):
     """BSDF at hits i (materials mm, ray dirs D, shading normals n, colours col): FuncLobes,
     AshikLobes or KlemsLobes, behind one router when a slice holds several kinds."""
-    from daylum.modifiers.ashik import AshikLobes
-    from daylum.modifiers.klems import KlemsLobes
+    from daylum.materials.ashik import AshikLobes
+    from daylum.materials.klems import KlemsLobes
 
     fms = mats.funcmats
     kind = np.array([{"ashik2": 1, "BSDF": 2, "WGMDfunc": 3}.get(fms[x].type, 0) for x in mm],
@@ -293,7 +293,7 @@ def lobes(mats, mm, i, H, D, n, col):
         if code == 2:
             return KlemsLobes(fms, mm[a], P[a], D[a], Ng[a], n[a], col[a], T[a])
         if code == 3:
-            from daylum.modifiers.wgmd import WGMDLobes
+            from daylum.materials.wgmd import WGMDLobes
 
             return WGMDLobes(mats, fms, mm[a], P[a], D[a], Ng[a], T[a], H.surf[i][a])
         return FuncLobes(fms, mm[a], P[a], D[a], Ng[a], n[a], col[a])

@@ -53,8 +53,8 @@ class WGMDMaterial:
     type = "WGMDfunc"
 
     def __init__(self, mod):
-        from daylum.materials.patterns import PatternChain
         from daylum.modifiers import compile_list
+        from daylum.modifiers.patterns import PatternChain
 
         p = mod.prim
         if len(p.sargs) < 13 or len(p.rargs) < 9:
@@ -108,7 +108,7 @@ def _component(mats, chain, surf, P, D, Ng, n0, T, memo):
 
     As in Radiance (WGMDfunc does not turn the surface), the modifiers see the unturned
     normal (Nx.., Rdot < 0 from behind); their perturbation is then turned with it."""
-    from daylum.modifiers.resolve import _evaluate
+    from daylum.materials.resolve import _evaluate
     from daylum.modifiers.texture import perturbed_normal
 
     k = len(D)

@@ -1,6 +1,6 @@
 """XML BSDF data forms, and the clear errors for what daylum does not trace.
 
-BSDF and aBSDF with Klems matrices are traced (``daylum.modifiers.klems``, peak extraction
+BSDF and aBSDF with Klems matrices are traced (``daylum.materials.klems``, peak extraction
 for aBSDF in ``klems_peak``); XML files with tensor-tree data are refused with one error
 naming file:line and the data form the file holds. See docs/modifiers.md.
 """

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.modifiers.klems_xml import patch_centres, write_klems
+from tests.materials.klems_xml import patch_centres, write_klems
 
 SENSORS = np.array([[1, 2, 0.8, 0, 0, 1], [2.5, 1.5, 0.8, 0, 0, 1], [0.5, 2.2, 1.2, -1, 0, 0]])
 SKY = "void glow skyglow 0 0 4 10 10 10 0\nskyglow source sky 0 0 4 0 0 1 180\n"

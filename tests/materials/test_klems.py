@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tests.materials.klems_xml import N, patch_centres, write_klems
 from tests.modifiers.helpers import daylum_radiance, rtrace, write
-from tests.modifiers.klems_xml import N, patch_centres, write_klems
 
 BSDF_FUNC = ("bf(ix,iy,iz,ox,oy,oz) = if(iz*oz, 0.05/PI + 0.15*exp(-0.8*((ix+ox)^2"
              "+(iy+oy-0.3)^2+(iy-oy)^2)), 0.03/PI + 0.2*exp(-0.8*((ix+ox-0.2)^2+(iy+oy)^2)));")

@@ -14,7 +14,7 @@ degrees) for v. These are real rtrace's conventions, found with random matrices 
 entry differs (tests/modifiers/test_klems.py).
 
 The extra diffuse arguments add Lambertian front/back reflection and transmission.
-Tensor-tree data is refused (``daylum.modifiers.bsdf``). Scattered directions are drawn by
+Tensor-tree data is refused (``daylum.materials.bsdf``). Scattered directions are drawn by
 the matrix column of the view's patch (``klems_sampling``) mixed with cosine sampling. As
 in rtrace, shadow rays stop at a thin BSDF (light through it is counted where paths scatter
 on it, with next-event estimation there). A BSDF with a thickness is rtrace's proxy for
@@ -22,7 +22,7 @@ geometry behind it: shadow rays pass it unaltered and rays reaching its hidden s
 back for thick > 0, the front for thick < 0) pass straight on; not done: rtrace's offset of
 transmitted rays and of the transmitted direct part by the thickness, and camera rays
 passing it. aBSDF (``mod aBSDF id 5+ BSDFfile ux uy uz funcfile transform``) splits off
-the transmission peak (``daylum.modifiers.klems_peak``): shadow rays and every other ray
+the transmission peak (``daylum.materials.klems_peak``): shadow rays and every other ray
 pass straight through with it, the rest scatters.
 """
 
@@ -145,7 +145,7 @@ class KlemsMaterial:
 
     def __init__(self, mod):
         p = mod.prim
-        #: aBSDF: the peak of the transmission passes straight on (daylum.modifiers.klems_peak)
+        #: aBSDF: the peak of the transmission passes straight on (daylum.materials.klems_peak)
         self.absdf = p.type == "aBSDF"
         off = 0 if self.absdf else 1          # BSDF has the thickness first
         if len(p.sargs) < 5 + off:
@@ -186,7 +186,7 @@ class KlemsMaterial:
     def patches(self):
         """Patch-importance sampling table (``klems_sampling.PatchTable``), built once."""
         if getattr(self, "_patches", None) is None:
-            from daylum.modifiers.klems_sampling import PatchTable
+            from daylum.materials.klems_sampling import PatchTable
 
             self._patches = PatchTable(self)
         return self._patches
@@ -212,7 +212,7 @@ class KlemsMaterial:
         if not self.absdf:
             th = self.thickness(P, D, N, t)
             return np.repeat((th != 0).astype(float)[:, None], 3, axis=1)
-        from daylum.modifiers.klems_peak import through
+        from daylum.materials.klems_peak import through
 
         x, y, z = self.frame(P, D, N, t)
         c, _, _ = through(self, self.local(-D, x, y, z))
@@ -259,7 +259,7 @@ _OTHER = {"Transmission Front": "Transmission Back", "Transmission Back": "Trans
 
 
 #: share of scattered samples drawn by patch importance (the rest cosine-weighted, which
-#: covers the Lambertian extras) on lanes whose BSDF is tabulated (daylum.modifiers.klems_sampling)
+#: covers the Lambertian extras) on lanes whose BSDF is tabulated (daylum.materials.klems_sampling)
 Q_PATCH = 0.8
 
 
@@ -273,7 +273,7 @@ class KlemsLobes:
     and the scattered part is sampled cosine-weighted only."""
 
     def __init__(self, fms, mm, P, D, Ng, n, col, T):
-        from daylum.modifiers.klems_peak import OFFSETS, through
+        from daylum.materials.klems_peak import OFFSETS, through
 
         k = len(D)
         self.n = n
@@ -327,7 +327,7 @@ class KlemsLobes:
         return np.column_stack([dot(v, self.x[L]), dot(v, self.y[L]), dot(v, self.z[L])])
 
     def eval(self, wi, sel=None):
-        from daylum.modifiers.klems_peak import in_peak
+        from daylum.materials.klems_peak import in_peak
 
         L = np.arange(len(self.n)) if sel is None else np.asarray(sel)
         cosi = dot(self.n[L], wi)

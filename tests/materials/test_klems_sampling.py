@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.modifiers.klems_xml import N, patch_centres, projected_solid_angles, write_klems
+from tests.materials.klems_xml import N, patch_centres, projected_solid_angles, write_klems
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +36,7 @@ def material(tmp_path_factory):
 
 @pytest.mark.parametrize("view", [(0.3, 0.2, 0.9), (0.5, -0.4, -0.6), (0.9, 0.1, 0.2)])
 def test_patch_sampling_is_unbiased(material, view):
-    from daylum.modifiers.klems import KlemsLobes
+    from daylum.materials.klems import KlemsLobes
 
     fms, mid = material
     fm = fms[mid]
