@@ -28,41 +28,41 @@ from daylum.materials.resolve import chain_colour
 from daylum.trace.nee import ALL_SOURCES
 
 
-def bent_mis_state(S: dict, newS: dict, i: np.ndarray, refl: np.ndarray) -> None:
+def bent_mis_state(S, newS, i: np.ndarray, refl: np.ndarray) -> None:
     """Record, for the lanes i refracted by a dielectric (those where ``refl`` is False), the
     direction that left their last scattering point (``d0``; ``p0`` marks that point)."""
-    if "d0" not in S:
+    if S.d0 is None:
         for T in (S, newS):
-            T["d0"] = np.zeros_like(S["d"])
-            T["p0"] = np.full_like(S["prev"], np.nan)
+            T.d0 = np.zeros_like(S.d)
+            T.p0 = np.full_like(S.prev, np.nan)
     j = i[~refl]
-    fresh = ~np.all(S["p0"][j] == S["prev"][j], axis=1)
+    fresh = ~np.all(S.p0[j] == S.prev[j], axis=1)
     j = j[fresh]
-    newS["d0"][j] = S["d"][j]
-    newS["p0"][j] = S["prev"][j]
+    newS.d0[j] = S.d[j]
+    newS.p0[j] = S.prev[j]
 
 
-def _bent(S: dict) -> np.ndarray:
+def _bent(S) -> np.ndarray:
     """(n,) bool: the lanes refracted since their last scattering point."""
-    if "d0" not in S:
-        return np.zeros(len(S["lane"]), bool)
-    return np.all(S["p0"] == S["prev"], axis=1) & ~S["delta"]
+    if S.d0 is None:
+        return np.zeros(len(S.lane), bool)
+    return np.all(S.p0 == S.prev, axis=1) & ~S.delta
 
 
-def distant_hits(ctx, S: dict, out: np.ndarray) -> None:
+def distant_hits(ctx, S, out: np.ndarray) -> None:
     """Add the distant sources seen by escaping rays S (a state dict of the missing lanes)."""
     ds = ctx.lights.distant
-    if ds is None or len(S["lane"]) == 0:
+    if ds is None or len(S.lane) == 0:
         return
-    D = S["d"]
+    D = S.d
     src = ds.which(D)
     has = src >= 0
     if not np.any(has):
         return
     kind = np.where(has, ds.kind[np.maximum(src, 0)], -1)
     maxrad = np.where(has, ds.maxrad[np.maximum(src, 0)], 0.0)
-    prim = S["primary"]
-    delta = S["delta"]
+    prim = S.primary
+    delta = S.delta
     w = np.zeros(len(D))
     light = kind != kinds.GLOW
     light &= has
@@ -71,13 +71,13 @@ def distant_hits(ctx, S: dict, out: np.ndarray) -> None:
         pl = 1.0 / ds.omega[np.maximum(src, 0)]
         bent = _bent(S)
         if np.any(bent):  # light sampling aimed along d0: it found the sun only there
-            pl = np.where(bent & (ds.which(np.where(bent[:, None], S["d0"], D)) != src), 0.0,
+            pl = np.where(bent & (ds.which(np.where(bent[:, None], S.d0, D)) != src), 0.0,
                           pl)
-        pb = S["pdf"]
+        pb = S.pdf
         w = np.where(light, np.where(delta | prim | (pl == 0), 1.0, mis(pb, pl)), w)
         # the sun seen in one mirror or through one prism (after a diffuse event) is counted
         # by its virtual source
-        vm = S["vm"]
+        vm = S.vm
         if len(ctx.lights.virtual):
             from daylum.lights.virtual_prism import cover_base
 
@@ -91,9 +91,9 @@ def distant_hits(ctx, S: dict, out: np.ndarray) -> None:
             i = np.flatnonzero(glow & ~delta & ~prim & (maxrad >= 0))
             wg = np.where(visible, 1.0, 0.0)
             if len(i):
-                Di = np.where(_bent(S)[i][:, None], S["d0"][i], D[i]) if "d0" in S else D[i]
-                pl = ctx.lights.sky_pdf(S["prev"][i], Di)
-                pb = S["pdf"][i]
+                Di = np.where(_bent(S)[i][:, None], S.d0[i], D[i]) if S.d0 is not None else D[i]
+                pl = ctx.lights.sky_pdf(S.prev[i], Di)
+                pb = S.pdf[i]
                 wg[i] = np.where(pl > 0, mis(pb, pl), 1.0)
         else:
             wg = np.where(visible, 1.0, 0.0)
@@ -101,27 +101,27 @@ def distant_hits(ctx, S: dict, out: np.ndarray) -> None:
     sel = np.flatnonzero(w > 0)
     if len(sel) == 0:
         return
-    Le = ds.emission(D[sel], S["o"][sel], src[sel])
+    Le = ds.emission(D[sel], S.o[sel], src[sel])
     basis = getattr(ctx, "sky_basis", None)
     if basis is not None:  # daylight coefficients: the glowing sky per bin, not in RGB
         g = glow[sel]
         j = sel[g]
-        basis.add(S["lane"][j], D[j], S["beta"][j] * Le[g] * w[j, None],
-                  (S["depth"][j] == 1) & ~S["delta"][j])
+        basis.add(S.lane[j], D[j], S.beta[j] * Le[g] * w[j, None],
+                  (S.depth[j] == 1) & ~S.delta[j])
         sel, Le = sel[~g], Le[~g]
-    np.add.at(out, S["lane"][sel], S["beta"][sel] * Le * w[sel, None])
+    np.add.at(out, S.lane[sel], S.beta[sel] * Le * w[sel, None])
 
 
-def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
+def emitter_hits(ctx, S, H, m: np.ndarray, out: np.ndarray) -> None:
     """Add the emission of light-material surfaces hit by rays S (hits H, materials m)."""
     mats = ctx.mats
     lights = ctx.lights
     k = mats.kind[m]
-    D = S["d"]
+    D = S.d
     front = dot(D, H.N) < 0
-    prim = S["primary"]
-    delta = S["delta"] | prim
-    dist = np.linalg.norm(H.P - S["prev"], axis=1)
+    prim = S.primary
+    delta = S.delta | prim
+    dist = np.linalg.norm(H.P - S.prev, axis=1)
     maxrad = mats.maxrad[m]
     src = lights.light_of_surf[H.surf]
     sampled = src >= 0
@@ -151,16 +151,16 @@ def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
         for s in np.unique(src[i]):
             sel = np.flatnonzero(src[i] == s)
             j = i[sel]
-            p = lights.local[s].pdf(S["prev"][j], D[j], H.t[j], H.N[j])
+            p = lights.local[s].pdf(S.prev[j], D[j], H.t[j], H.N[j])
             b = np.flatnonzero(bent[j])
             if len(b):  # light sampling's density of the direction that left prev
-                p[b] = _straight_pdf(ctx, lights.local[s], S["prev"][j[b]], S["d0"][j[b]])
+                p[b] = _straight_pdf(ctx, lights.local[s], S.prev[j[b]], S.d0[j[b]])
             if lights.nlocal <= ALL_SOURCES:
                 psel = 1.0
             else:
-                psel = np.where(S["full"][j], 1.0, lights.select_probs(S["prev"][j])[:, s])
+                psel = np.where(S.full[j], 1.0, lights.select_probs(S.prev[j])[:, s])
             pl[sel] = psel * p
-        pb = S["pdf"][i]
+        pb = S.pdf[i]
         w[i] = np.where(pl > 0, mis(pb, pl), 1.0)
         # spotlights are counted by next-event estimation alone
         w[i] = np.where(k[i] == kinds.SPOT, 0.0, w[i])
@@ -170,11 +170,11 @@ def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
     if vl:
         from daylum.lights.virtual_prism import PrismLocal, cover_base
 
-        vm = S["vm"]
+        vm = S.vm
         cover = np.where(vm >= 0, vm // cover_base(len(ctx.geom.surfaces)) - 1, -1)
         for j, v in enumerate(vl):
             hit = cover == j if isinstance(v, PrismLocal) else np.isin(vm, v.keys)
-            w = np.where(S["delta"] & hit & (src == v.src), 0.0, w)
+            w = np.where(S.delta & hit & (src == v.src), 0.0, w)
     w = np.where(count, w, 0.0)
     sel = np.flatnonzero(w > 0)
     if len(sel) == 0:
@@ -187,7 +187,7 @@ def emitter_hits(ctx, S: dict, H, m: np.ndarray, out: np.ndarray) -> None:
             j = np.flatnonzero(mm == mid)
             g = sel[j]
             Le[j] *= chain_colour(mats, chain, H.surf[g], H.P[g], D[g], H.N[g], H.t[g])
-    np.add.at(out, S["lane"][sel], S["beta"][sel] * Le * w[sel, None])
+    np.add.at(out, S.lane[sel], S.beta[sel] * Le * w[sel, None])
 
 
 def _straight_pdf(ctx, src, x, d0):

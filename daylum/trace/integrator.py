@@ -30,6 +30,7 @@ from daylum.materials.ward import Lobes
 from daylum.trace import antimatter
 from daylum.trace.emission import bent_mis_state, distant_hits, emitter_hits
 from daylum.trace.nee import nee
+from daylum.trace.state import PathState, camera_paths, sensor_paths
 
 #: A camera ray is split at glass (both the reflected and the transmitted ray traced, as
 #: rpict does) at most this many times; later glass hits pick one branch at random.
@@ -49,10 +50,6 @@ class Context:
         self.mats = compile_materials(self.geom, scene)
         self.lights = build_lights(scene, self.geom, self.mats)
         self.anti_sub = antimatter.subtract_matrix(self.mats)
-
-
-def _take(S: dict, idx) -> dict:
-    return {k: v[idx] for k, v in S.items()}
 
 
 def _sensor_eval(n):
@@ -107,16 +104,9 @@ def trace_sensors(ctx: Context, P, N, keys, settings, qmc=None,
         out += nee(ctx, P, N, eps0, vk, evalf, full=True, qmc=qmc)
         if getattr(ctx, "sky_basis", None) is not None:  # the sensor's own sky samples
             ctx.sky_basis.flush(np.arange(n), np.ones((n, 3)), direct=True)
-    S = {
-        "lane": np.arange(n), "o": offset_origins(P, N, eps0, d), "d": d,
-        "beta": np.repeat(w0[:, None], 3, axis=1), "pdf": pd * cos,
-        "delta": np.zeros(n, bool),
-        "prev": P.copy(), "full": np.ones(n, bool), "depth": np.ones(n, int),
-        "seg": np.ones(n, int), "key": keys, "primary": np.zeros(n, bool),
-        "beta0": np.full(n, np.pi), "vm": np.full(n, -1), "anti": np.full(n, -1),
-    }
+    S = sensor_paths(P, N, d, w0, pd * cos, keys, offset_origins(P, N, eps0, d))
     if rest_only:  # pdf 0: a sampled source reached by the first ray gets MIS weight 0
-        S["pdf"] = np.zeros(n)
+        S.pdf = np.zeros(n)
     _run_cached(ctx, S, out, settings, cache, log)
     return out
 
@@ -163,14 +153,7 @@ def trace_rays(ctx: Context, org, dirs, keys, settings, tmax=None, cache=None) -
     """
     n = len(org)
     out = np.zeros((n, 3))
-    S = {
-        "lane": np.arange(n), "o": np.asarray(org, float).copy(),
-        "d": np.asarray(dirs, float).copy(), "beta": np.ones((n, 3)), "pdf": np.zeros(n),
-        "delta": np.ones(n, bool), "prev": np.asarray(org, float).copy(),
-        "full": np.ones(n, bool), "depth": np.zeros(n, int), "seg": np.ones(n, int),
-        "key": keys, "primary": np.ones(n, bool), "beta0": np.ones(n), "vm": np.full(n, -2),
-        "anti": np.full(n, -1), "splits": np.zeros(n, int),
-    }
+    S = camera_paths(org, dirs, keys)
     _run_cached(ctx, S, out, settings, cache, None, tmax)
     return out
 
@@ -181,7 +164,7 @@ def _run_cached(ctx, S, out, settings, cache, log, tmax0=None) -> None:
     if cache is None:
         _run(ctx, S, out, settings, tmax0)
         return
-    S["gather"] = np.ones(len(S["lane"]), bool)
+    S.gather = np.ones(len(S.lane), bool)
     ctx.cache, ctx.cache_log = cache, log
     try:
         _run(ctx, S, out, settings, tmax0)
@@ -189,20 +172,20 @@ def _run_cached(ctx, S, out, settings, cache, log, tmax0=None) -> None:
         ctx.cache = ctx.cache_log = None
 
 
-def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
+def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None) -> None:
     geom, mats = ctx.geom, ctx.mats
     bounces = 0 if settings.direct_only else settings.bounces
     max_seg = bounces + 16
     first = True
-    while len(S["lane"]):
+    while len(S.lane):
         if first and tmax0 is not None:
-            h = geom.intersect(S["o"], S["d"], tmax=tmax0)
+            h = geom.intersect(S.o, S.d, tmax=tmax0)
             clipped = ~h.hit & np.isfinite(tmax0)
             if np.any(clipped):  # beyond the aft plane: black
-                S = _take(S, ~clipped)
+                S = S.take(~clipped)
                 h = h.take(~clipped)
         else:
-            h = geom.intersect(S["o"], S["d"])
+            h = geom.intersect(S.o, S.d)
         first = False
         if mats.mists:  # participating media: extinction and in-scattering on the segment
             from daylum.trace.medium import advance
@@ -210,25 +193,25 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
             advance(ctx, S, h, out)
         miss = ~h.hit
         if np.any(miss):
-            distant_hits(ctx, _take(S, miss), out)
+            distant_hits(ctx, S.take(miss), out)
         hit = np.flatnonzero(h.hit)
         if len(hit) == 0:
             break
-        S = _take(S, hit)
-        S["vkey"] = segment_keys(S["key"], S["seg"])  # every decision at these hits
+        S = S.take(hit)
+        S.vkey = segment_keys(S.key, S.seg)  # every decision at these hits
         H = h.take(hit)
         m = mats.surf_mat[H.surf]
         if ctx.anti_sub is not None:
-            m, anti_pass, S["anti"] = antimatter.resolve(
-                geom, mats, ctx.anti_sub, m, S["d"], H, S["anti"])
+            m, anti_pass, S.anti = antimatter.resolve(
+                geom, mats, ctx.anti_sub, m, S.d, H, S.anti)
             m = np.where(anti_pass, 0, m)  # passes straight on, like an invisible surface
         if mats.mixtures:  # mixtures of materials: one material per lane, before shading
-            m = choose_mixtures(mats, m, S["d"], H, S["vkey"])
+            m = choose_mixtures(mats, m, S.d, H, S.vkey)
         # emitters: illum seen from behind (or by camera rays) is its alternate material;
         # a mirror with an alternate material shows that material to every non-source ray
         k = mats.kind[m]
-        front = dot(S["d"], H.N) < 0
-        alt_ill = (k == kinds.ILLUM) & (S["primary"] | ~front)
+        front = dot(S.d, H.N) < 0
+        alt_ill = (k == kinds.ILLUM) & (S.primary | ~front)
         alt_mir = (k == kinds.MIRROR) & (mats.alt[m] >= 0)
         swap = alt_ill | alt_mir
         if np.any(swap):
@@ -236,21 +219,21 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
             m[swap] = np.maximum(mats.alt[m[swap]], 0)
             k = mats.kind[m]
         keep = np.zeros(len(m), bool)       # lanes that continue
-        # S holds this bounce's own compacted arrays (``_take`` copies): each family writes
+        # S holds this bounce's own compacted arrays (``take`` copies): each family writes
         # its own lanes in place after reading them; the prism redirection reads the old
         # directions after writing the new ones, so those stay apart when prisms are hit
-        newS = dict(S)
+        newS = S.shallow()
         if np.any(k == kinds.PRISM):
-            newS["d"] = S["d"].copy()
-        spawn: list[dict] = []              # extra lanes made by splitting (glass)
+            newS.d = S.d.copy()
+        spawn: list[PathState] = []              # extra lanes made by splitting (glass)
         em = np.isin(k, kinds.EMITTERS)
         if np.any(em):
-            emitter_hits(ctx, _take(S, em), H.take(em), m[em], out)
+            emitter_hits(ctx, S.take(em), H.take(em), m[em], out)
         # invisible surfaces and antimatter: straight through, MIS state unchanged
         thru = (k == kinds.VOID) | (k == kinds.ANTIMATTER) | (k == kinds.MIST)
         if np.any(thru):
             i = np.flatnonzero(thru)
-            newS["o"][i] = offset_origins(H.P[i], H.N[i], H.eps[i], S["d"][i])
+            newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], S.d[i])
             keep[i] = True
         # a boolean mask per family (a handful of them) costs less than sorting the lanes
         for fam, fn in ((kinds.WARD, _shade_ward), (kinds.MIRROR, _shade_mirror),
@@ -263,39 +246,37 @@ def _run(ctx: Context, S: dict, out: np.ndarray, settings, tmax0=None) -> None:
                 else:
                     fn(ctx, S, H, m, i, newS, keep, out, bounces)
         if spawn:
-            for x in spawn:  # state a later family added (a dielectric's d0/p0) after the split
-                for key in newS.keys() - x.keys():
-                    x[key] = np.full((len(x["lane"]),) + newS[key].shape[1:],
-                                     np.nan if key == "p0" else 0, newS[key].dtype)
-            newS = {key: np.concatenate([newS[key], *(x[key] for x in spawn)]) for key in newS}
-            keep = np.concatenate([keep, *(rows.any_pos(x["beta"]) for x in spawn)])
-        newS["seg"] = newS["seg"] + 1
-        keep &= newS["seg"] <= max_seg
-        S = _take(newS, keep)
+            # state a later family added (a dielectric's d0/p0) after the split gets its
+            # neutral value in the split lanes
+            newS = PathState.concat([newS, *spawn])
+            keep = np.concatenate([keep, *(rows.any_pos(x.beta) for x in spawn)])
+        newS.seg = newS.seg + 1
+        keep &= newS.seg <= max_seg
+        S = newS.take(keep)
 
 
 def _pattern(mats, m, i, H, S):
     """Colour multipliers (len(i), 3) of the patterns on materials m[i] at the hits i
     (instanced surfaces in their instance's coordinates, as for every other material)."""
-    return material_colours(mats, m[i], H.P[i], S["d"][i], H.N[i], H.t[i], H.surf[i])
+    return material_colours(mats, m[i], H.P[i], S.d[i], H.N[i], H.t[i], H.surf[i])
 
 
 def _shade_mirror(ctx, S, H, m, i, newS, keep, out, bounces):
     mats = ctx.mats
     # as in Radiance, the back of a mirror is black
-    i = i[dot(S["d"][i], H.N[i]) < 0]
-    mult, nrm = pattern_and_normal(mats, m, i, H, S["d"][i], H.N[i])
+    i = i[dot(S.d[i], H.N[i]) < 0]
+    mult, nrm = pattern_and_normal(mats, m, i, H, S.d[i], H.N[i])
     col = mats.color[m[i]] * mult
-    d = reflect(S["d"][i], nrm)
-    newS["beta"][i] = S["beta"][i] * col
+    d = reflect(S.d[i], nrm)
+    newS.beta[i] = S.beta[i] * col
     # one mirror reflection after a diffuse/glossy event: the sun behind it is a virtual source
-    single = ~S["delta"][i] & (S["vm"][i] == -1)
-    newS["vm"][i] = np.where(single, H.surf[i], -2)
-    newS["d"][i] = d
-    newS["o"][i] = offset_origins(H.P[i], H.N[i], H.eps[i], d)
-    newS["delta"][i] = True
-    newS["prev"][i] = H.P[i]
-    keep[i] = rows.any_pos(newS["beta"][i])
+    single = ~S.delta[i] & (S.vm[i] == -1)
+    newS.vm[i] = np.where(single, H.surf[i], -2)
+    newS.d[i] = d
+    newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], d)
+    newS.delta[i] = True
+    newS.prev[i] = H.P[i]
+    keep[i] = rows.any_pos(newS.beta[i])
 
 
 def _shade_glass(ctx, S, H, m, i, newS, keep, out, bounces, spawn=None):
@@ -305,16 +286,16 @@ def _shade_glass(ctx, S, H, m, i, newS, keep, out, bounces, spawn=None):
     exact weight), so that what is seen through and in a window is not a coin toss per
     sample (the sky behind glass comes out as exact as rpict's)."""
     mats = ctx.mats
-    D = S["d"][i]
+    D = S.d[i]
     T, R = glass.coefficients(mats.color[m[i]], mats.index[m[i]], dot(D, H.N[i]))
     T = T * _pattern(mats, m, i, H, S)  # as rtrace: patterns colour the transmission only
     lt, lr = T @ LUM, R @ LUM
     pt = np.where(lt + lr > 0, lt / np.maximum(lt + lr, 1e-300), 0.0)
-    u = uniform(S["vkey"][i], Dim.GLASS)
+    u = uniform(S.vkey[i], Dim.GLASS)
     tr = u < pt
     split = np.zeros(len(i), bool)
-    if spawn is not None and "splits" in S:
-        split = S["primary"][i] & (S["splits"][i] < MAX_GLASS_SPLITS) & (lt > 0) & (lr > 0)
+    if spawn is not None and S.splits is not None:
+        split = S.primary[i] & (S.splits[i] < MAX_GLASS_SPLITS) & (lt > 0) & (lr > 0)
         tr = tr | split
     d = np.where(tr[:, None], D, reflect(D, H.N[i]))
     w = np.where(tr[:, None], T / np.maximum(pt, 1e-300)[:, None],
@@ -322,31 +303,31 @@ def _shade_glass(ctx, S, H, m, i, newS, keep, out, bounces, spawn=None):
     w[split] = T[split]
     if np.any(split):
         j = i[split]
-        extra = {key: v[j].copy() for key, v in newS.items()}
+        extra = newS.take(j)
         dr = reflect(D[split], H.N[j])
-        extra["beta"] = S["beta"][j] * R[split]
-        extra["d"] = dr
-        extra["o"] = offset_origins(H.P[j], H.N[j], H.eps[j], dr)
-        extra["delta"][:] = True
-        extra["vm"][:] = -2
-        extra["prev"] = H.P[j].copy()
-        extra["splits"] = S["splits"][j] + 1
-        newS["splits"][j] = S["splits"][j] + 1
+        extra.beta = S.beta[j] * R[split]
+        extra.d = dr
+        extra.o = offset_origins(H.P[j], H.N[j], H.eps[j], dr)
+        extra.delta[:] = True
+        extra.vm[:] = -2
+        extra.prev = H.P[j].copy()
+        extra.splits = S.splits[j] + 1
+        newS.splits[j] = S.splits[j] + 1
         spawn.append(extra)
-    newS["beta"][i] = S["beta"][i] * w
-    newS["d"][i] = d
-    newS["o"][i] = offset_origins(H.P[i], H.N[i], H.eps[i], d)
+    newS.beta[i] = S.beta[i] * w
+    newS.d[i] = d
+    newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], d)
     # transmission is straight through: the MIS state of the last vertex stays valid
     refl = ~tr
-    newS["delta"][i[refl]] = True
-    newS["vm"][i[refl]] = -2
-    newS["prev"][i[refl]] = H.P[i[refl]]
-    keep[i] = rows.any_pos(newS["beta"][i])
+    newS.delta[i[refl]] = True
+    newS.vm[i[refl]] = -2
+    newS.prev[i[refl]] = H.P[i[refl]]
+    keep[i] = rows.any_pos(newS.beta[i])
 
 
 def _shade_dielectric(ctx, S, H, m, i, newS, keep, out, bounces):
     mats = ctx.mats
-    D = S["d"][i]
+    D = S.d[i]
     Ng = H.N[i]
     mm = m[i]
     entering = dot(D, Ng) < 0
@@ -355,7 +336,7 @@ def _shade_dielectric(ctx, S, H, m, i, newS, keep, out, bounces):
     eta = np.where(entering, n_out / n_in, n_in / n_out)
     cosi = -dot(D, n)
     R, cost = dielectric.fresnel(np.clip(cosi, 0, 1), eta)
-    u = uniform(S["vkey"][i], Dim.DIELECTRIC)
+    u = uniform(S.vkey[i], Dim.DIELECTRIC)
     refl = u < R
     d = np.where(refl[:, None], reflect(D, n), dielectric.refract(D, n, eta, cost))
     d /= rows.norm(d)[:, None]
@@ -364,13 +345,13 @@ def _shade_dielectric(ctx, S, H, m, i, newS, keep, out, bounces):
     # state stays, with the direction that left it (a reflection is specular); read before
     # the lanes' new direction is written (newS shares S's arrays)
     bent_mis_state(S, newS, i, refl)
-    newS["beta"][i] = S["beta"][i] * att
-    newS["d"][i] = d
-    newS["o"][i] = offset_origins(H.P[i], Ng, H.eps[i], d)
-    newS["delta"][i[refl]] = True
-    newS["vm"][i] = -2
-    newS["prev"][i[refl]] = H.P[i[refl]]
-    keep[i] = rows.any_pos(newS["beta"][i])
+    newS.beta[i] = S.beta[i] * att
+    newS.d[i] = d
+    newS.o[i] = offset_origins(H.P[i], Ng, H.eps[i], d)
+    newS.delta[i[refl]] = True
+    newS.vm[i] = -2
+    newS.prev[i[refl]] = H.P[i[refl]]
+    keep[i] = rows.any_pos(newS.beta[i])
 
 
 def _shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
@@ -389,7 +370,7 @@ def _shade_func(ctx, S, H, m, i, newS, keep, out, bounces):
 
 def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
     mats = ctx.mats
-    D = S["d"][i]
+    D = S.d[i]
     Ng = H.N[i]
     mm = m[i]
     n = np.where((dot(D, Ng) < 0)[:, None], Ng, -Ng)
@@ -408,16 +389,16 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
             udir = orient_dirs(mats, mm, i, H, D, n, udir)
         lob = Lobes(col, mats.spec[mm], mats.au[mm], mats.av[mm], mats.trans[mm],
                     mats.tspec[mm], mats.metal[mm], udir, n, -D)
-    depth = S["depth"][i]
-    seg = S["seg"][i]
-    keys = S["vkey"][i]
-    lane = S["lane"][i]
-    beta = S["beta"][i]
+    depth = S.depth[i]
+    seg = S.seg[i]
+    keys = S.vkey[i]
+    lane = S.lane[i]
+    beta = S.beta[i]
     done = np.zeros(len(i), bool)
-    if "gather" in S and np.any(S["gather"][i]):
+    if S.gather is not None and np.any(S.gather[i]):
         done = _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out,
-                       S["gather"][i] & (depth <= bounces), mm)
-        newS["gather"][i] = False  # only a path's first diffuse hit uses the cache
+                       S.gather[i] & (depth <= bounces), mm)
+        newS.gather[i] = False  # only a path's first diffuse hit uses the cache
     # next-event estimation (Radiance's direct component); none beyond the bounce limit
     doit = (depth <= bounces) & ~done
     if np.any(doit):
@@ -442,25 +423,25 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
     # bounces made the number of bounces the main noise (2-3 % per sensor at 8192 paths).
     rr = (depth >= settings_rr(ctx)) & ok & ~passthru
     if np.any(rr):
-        r = rows.max3(nb) / S["beta0"][i]
+        r = rows.max3(nb) / S.beta0[i]
         q = np.clip(r / RR_THRESHOLD, 0.05, 1.0)
         q = np.where(rr, q, 1.0)
         ur = uniform(keys, Dim.ROULETTE)
         survive = ur < q
         ok &= survive | ~rr
         nb = nb / q[:, None]
-    newS["beta"][i] = nb
-    newS["d"][i] = wi
-    newS["o"][i] = offset_origins(H.P[i], Ng, H.eps[i], wi)
+    newS.beta[i] = nb
+    newS.d[i] = wi
+    newS.o[i] = offset_origins(H.P[i], Ng, H.eps[i], wi)
     scat = ~passthru
     ii = i[scat]
-    newS["pdf"][ii] = pdf[scat]
-    newS["delta"][ii] = delta[scat]
-    newS["vm"][ii] = np.where(delta[scat], -2, -1)
-    newS["prev"][ii] = H.P[ii]
-    newS["full"][ii] = S["primary"][ii]
-    newS["depth"][ii] = depth[scat] + (~delta[scat]).astype(int)
-    newS["primary"][ii] = False
+    newS.pdf[ii] = pdf[scat]
+    newS.delta[ii] = delta[scat]
+    newS.vm[ii] = np.where(delta[scat], -2, -1)
+    newS.prev[ii] = H.P[ii]
+    newS.full[ii] = S.primary[ii]
+    newS.depth[ii] = depth[scat] + (~delta[scat]).astype(int)
+    newS.primary[ii] = False
     keep[i] = ok & rows.any_pos(nb)
 
 
@@ -535,15 +516,15 @@ def _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j, full_weight=False):
     lobe's sampling pdf counts as 0, so the estimates take the whole light (no MIS share
     left to scattered rays: the cache's gathering)."""
     c = np.zeros((len(j), 3))
-    full = S["primary"][i[j]]
+    full = S.primary[i[j]]
     for fl in (True, False):
         s = np.flatnonzero(full == fl)
         if len(s):
             jj = j[s]
             c[s] = _nee_dims(ctx, H, i[jj], Ng[jj], keys[jj],
-                             _SubLobes(lob, jj, full_weight), fl, S["anti"][i[jj]])
+                             _SubLobes(lob, jj, full_weight), fl, S.anti[i[jj]])
             if getattr(ctx, "sky_basis", None) is not None:  # sky samples of these paths
-                ctx.sky_basis.flush(S["lane"][i[jj]], S["beta"][i[jj]], direct=False)
+                ctx.sky_basis.flush(S.lane[i[jj]], S.beta[i[jj]], direct=False)
     return c
 
 

@@ -134,14 +134,14 @@ def _sources(ctx, mid: int, mask: int = 0):
     return cache[(mid, mask)]
 
 
-def advance(ctx, S: dict, h, out: np.ndarray) -> None:
+def advance(ctx, S, h, out: np.ndarray) -> None:
     """Apply the medium to the segments just intersected (hits h of the lanes S): in-scattered
-    light into ``out``, extinction into S["beta"], and S["med"] updated at mist surfaces."""
+    light into ``out``, extinction into S.beta, and S.med updated at mist surfaces."""
     mats = ctx.mats
-    if "med" not in S:
-        S["med"] = start_medium(ctx, S["o"], S["d"])
-        S["msrc"] = start_sources(ctx, S["o"], S["d"])
-    med, msrc = S["med"], S["msrc"]
+    if S.med is None:
+        S.med = start_medium(ctx, S.o, S.d)
+        S.msrc = start_sources(ctx, S.o, S.d)
+    med, msrc = S.med, S.msrc
     inside = np.flatnonzero(med >= 0)
     for mid in np.unique(med[inside]):
         jm = inside[med[inside] == mid]
@@ -154,7 +154,7 @@ def advance(ctx, S: dict, h, out: np.ndarray) -> None:
                            int(mask))
         with np.errstate(invalid="ignore", over="ignore"):
             att = np.exp(-np.outer(h.t[jm], mist.ext))
-        S["beta"][jm] *= np.where(np.isnan(att), 0.0, att)
+        S.beta[jm] *= np.where(np.isnan(att), 0.0, att)
     hit = np.flatnonzero(h.hit)
     m = mats.surf_mat[h.surf[hit]]
     bits = source_bits(mats)
@@ -162,19 +162,19 @@ def advance(ctx, S: dict, h, out: np.ndarray) -> None:
         for smid, k in bits.items():
             c = hit[m == smid]
             if len(c):
-                entering = dot(S["d"][c], h.N[c]) < 0
+                entering = dot(S.d[c], h.N[c]) < 0
                 bit = np.int64(1) << np.int64(k)
                 msrc = msrc.copy()
                 msrc[c] = np.where(entering, msrc[c] | bit, msrc[c] & ~bit)
-        S["msrc"] = msrc
+        S.msrc = msrc
     cross = extinction_mists(mats)[m]
     if np.any(cross):
         c = hit[cross]
-        entering = dot(S["d"][c], h.N[c]) < 0
+        entering = dot(S.d[c], h.N[c]) < 0
         _refuse_nesting(mats, med[c], m[cross], entering)
         med = med.copy()
         med[c] = np.where(entering, m[cross], -1)
-        S["med"] = med
+        S.med = med
 
 
 def _refuse_nesting(mats, cur, new, entering) -> None:
@@ -212,15 +212,15 @@ def _inscatter(ctx, S, j, t, mid, out, mask=0) -> None:
     loc, far = _sources(ctx, mid, mask)
     if not loc and not far:
         return
-    keys = segment_keys(S["key"][j], S["seg"][j])
+    keys = segment_keys(S.key[j], S.seg[j])
     u = [uniform(keys, Dim.MEDIUM, 0, k) for k in range(4)]
     em = max(float(mist.ext.mean()), 1e-12)
     q = -np.expm1(-em * t)  # P(s < t) for the exponential density
     s = -np.log1p(-u[0] * q) / em
     pdf_s = em * np.exp(-em * s) / np.maximum(q, 1e-300)
-    D = S["d"][j]
-    x = S["o"][j] + s[:, None] * D
-    w = S["beta"][j] * np.exp(-np.outer(s, mist.ext)) * mist.scatter / pdf_s[:, None]
+    D = S.d[j]
+    x = S.o[j] + s[:, None] * D
+    w = S.beta[j] * np.exp(-np.outer(s, mist.ext)) * mist.scatter / pdf_s[:, None]
     contrib = np.zeros((len(j), 3))
     for i in loc:
         src = lights.local[i]
@@ -245,4 +245,4 @@ def _inscatter(ctx, S, j, t, mid, out, mask=0) -> None:
         T = transmit(ctx.geom, mats, x, wi, np.full(len(x), np.inf), np.zeros(len(x), bool))
         ph = phase(mist.g, dot(wi, D))
         contrib += Le * T * (ph * ds.omega[sidx])[:, None]
-    np.add.at(out, S["lane"][j], w * contrib)
+    np.add.at(out, S.lane[j], w * contrib)

@@ -36,25 +36,25 @@ def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
             j = i[sel]
             frame = mats.inst_frames[f] if f >= 0 else None
             for k in range(pr.nredirect):
-                c, d, _ = pr.redirect(k, H.P[j], S["d"][j], H.N[j], H.t[j], frame=frame)
+                c, d, _ = pr.redirect(k, H.P[j], S.d[j], H.N[j], H.t[j], frame=frame)
                 coefs[sel, k] = c
                 dirs[sel, k] = d
     tot = coefs.sum(axis=1)
-    u = uniform(S["vkey"][i], Dim.REDIRECT)
+    u = uniform(S.vkey[i], Dim.REDIRECT)
     k = (u * tot >= coefs[:, 0]).astype(int)
     d = dirs[np.arange(len(i)), k]
     ok = tot > 0
-    newS["beta"][i] = S["beta"][i] * tot[:, None]
-    newS["d"][i] = np.where(ok[:, None], d, S["d"][i])
-    newS["o"][i] = offset_origins(H.P[i], H.N[i], H.eps[i], newS["d"][i])
+    newS.beta[i] = S.beta[i] * tot[:, None]
+    newS.d[i] = np.where(ok[:, None], d, S.d[i])
+    newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], newS.d[i])
     # one redirection after a diffuse/glossy event: tagged with the key of this surface,
-    # redirection and the side of its plane the diffuse point (S["prev"]) lies on (a virtual
+    # redirection and the side of its plane the diffuse point (S.prev) lies on (a virtual
     # sun usable on that side has that key and counts the sun reached this way), and with
     # the number of a local source's virtual source the arriving direction points into
     # (which counts that source reached this way); elsewhere the path alone carries it
-    side = np.einsum("ij,ij->i", S["prev"][i] - H.P[i], H.N[i])
+    side = np.einsum("ij,ij->i", S.prev[i] - H.P[i], H.N[i])
     key = surf + k * nsurf + np.where(side > 0, 2 * nsurf, 0)
-    single = ~S["delta"][i] & (S["vm"][i] == -1)
+    single = ~S.delta[i] & (S.vm[i] == -1)
     tag = np.full(len(i), -2)
     if np.any(single):
         js = np.flatnonzero(single)
@@ -62,8 +62,8 @@ def shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
         if getattr(ctx.lights, "virtual_local", None):
             from daylum.lights.virtual_prism import path_tag
 
-            tag[js] = path_tag(ctx, S["prev"][i[js]], S["d"][i[js]], key[js])
-    newS["vm"][i] = tag
-    newS["delta"][i] = True
-    newS["prev"][i] = H.P[i]
+            tag[js] = path_tag(ctx, S.prev[i[js]], S.d[i[js]], key[js])
+    newS.vm[i] = tag
+    newS.delta[i] = True
+    newS.prev[i] = H.P[i]
     keep[i] = ok
