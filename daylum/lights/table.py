@@ -154,17 +154,12 @@ def build_lights(scene, geom, mats) -> LightTable:
 
 
 def _diffusing(mats, m) -> bool:
-    """A trans surface that transmits part of its light diffusely (a diffusing window), or a
-    function material that scatters light through itself (its ``scatters_through``: BSDF)."""
-    if mats.kind[m] == kinds.FUNC:
-        return bool(getattr(mats.funcmats.get(int(m)), "scatters_through", False))
-    return bool(mats.kind[m] == kinds.WARD and mats.trans[m] > 0 and mats.tspec[m] < 1)
+    """A material that passes light on diffusely (a diffusing window: trans, or a BSDF that
+    scatters light through itself), for the first directions from sensors."""
+    return mats.family(mats.kind[m]).diffuses_through(mats, m)
 
 
 def _see_through(mats, m) -> bool:
-    k = mats.kind[m]
-    if k in (kinds.GLASS, kinds.DIELECTRIC):  # shadow rays pass both (daylum.trace.shadow)
-        return True
-    if k == kinds.WARD:
-        return mats.trans[m] > 0 and mats.tspec[m] > 0 and mats.au[m] <= 1e-6
-    return False
+    """Shadow rays pass the material unscattered (glass, dielectrics, smooth trans): a
+    window the sky's portals are made of."""
+    return mats.family(mats.kind[m]).see_through(mats, m)

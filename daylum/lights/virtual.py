@@ -88,7 +88,7 @@ def side_key(surf: int, k: int, nsurf: int, side: float) -> int:
     """Path-state tag (``vm``) of redirection k of prism surface ``surf`` for points on the
     given side (+1: the side its normal points to) of its plane.
 
-    The prism shader (``daylum.trace.redirect``) tags a path with the key of the side its
+    The prism shader (``daylum.materials.prism``) tags a path with the key of the side its
     last diffuse point lies on; a virtual source usable on that side has that key."""
     return int(surf + k * nsurf + (2 * nsurf if side > 0 else 0))
 

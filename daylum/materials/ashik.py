@@ -47,6 +47,11 @@ class AshikMaterial:
         self.pu, self.pv = r[6], r[7]
         self.orient = Orientation(mod)
 
+    @staticmethod
+    def make_lobes(mats, fms, mm, P, D, Ng, n, col, T, surf):
+        """The BSDF of ashik2 materials mm at k hits."""
+        return AshikLobes(fms, mm, P, D, n, col, T)
+
 
 class AshikLobes:
     """BSDF of ashik2 materials at k hits (interface of ward.Lobes)."""

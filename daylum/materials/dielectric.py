@@ -9,8 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.sampling import dot
+from daylum.core import rows
+from daylum.core.rng import Dim, uniform
+from daylum.core.sampling import dot, reflect
 from daylum.errors import SceneError
+from daylum.materials import kinds
+from daylum.materials.families import SPECULAR, Family
 
 
 def compile_params(mod) -> dict:
@@ -76,3 +80,54 @@ def absorption(color, out_color, entering, t):
     raised to the power t (Radiance's colours are transmissions per unit length)."""
     col = np.where(entering[:, None], out_color, color)
     return np.power(np.clip(col, 1e-12, 1.0), np.asarray(t, float)[:, None])
+
+
+class _Dielectric(Family):
+    """Reflected (with the Fresnel probability) or refracted; shadow rays are refracted too
+    (``daylum.trace.shadow``) with the face's transmission."""
+
+    name, kind, event = "dielectric", kinds.DIELECTRIC, SPECULAR
+    refracts = True
+
+    def compile(self, builder, mod) -> dict:
+        d = compile_params(mod)
+        return {"color": d["in_color"], "index": d["in_n"], "out_color": d["out_color"],
+                "out_index": d["out_n"]}
+
+    def shade(self, b, i) -> None:
+        S, H, new = b.S, b.H, b.new
+        mats = b.ctx.mats
+        D = S.d[i]
+        Ng = H.N[i]
+        mm = b.m[i]
+        entering = dot(D, Ng) < 0
+        n = np.where(entering[:, None], Ng, -Ng)
+        n_in, n_out = mats.index[mm], mats.out_index[mm]
+        eta = np.where(entering, n_out / n_in, n_in / n_out)
+        R, cost = fresnel(np.clip(-dot(D, n), 0, 1), eta)
+        refl = uniform(S.vkey[i], Dim.DIELECTRIC) < R
+        d = np.where(refl[:, None], reflect(D, n), refract(D, n, eta, cost))
+        d /= rows.norm(d)[:, None]
+        att = absorption(mats.color[mm], mats.out_color[mm], entering, H.t[i])
+        # refraction is what shadow rays follow too: the last vertex's MIS state stays, with
+        # the direction that left it (a reflection is specular); read before the lanes' new
+        # direction is written (``new`` shares S's arrays)
+        S.record_bend(new, i, refl)
+        b.go_on(i, d, S.beta[i] * att, Ng)
+        new.delta[i[refl]] = True
+        new.vm[i] = -2
+        new.prev[i[refl]] = H.P[i[refl]]
+
+    def shadow_pass(self, mats, m, D, N, P, t, colours):
+        return np.ones((len(m), 3))  # replaced by ``shadow_refract``
+
+    def shadow_refract(self, mats, m, D, N, t):
+        """Transmission (k, 3) and refracted directions (k, 3) of shadow rays at the faces."""
+        return shadow_step(mats.color[m], mats.out_color[m], mats.index[m], mats.out_index[m],
+                           D, N, t)
+
+    def see_through(self, mats, m: int) -> bool:
+        return True
+
+
+FAMILY = _Dielectric()

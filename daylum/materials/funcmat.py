@@ -29,6 +29,12 @@ import numpy as np
 
 from daylum.core.sampling import dot, frame, normalize
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
+from daylum.materials import kinds
+from daylum.materials.ashik import AshikMaterial
+from daylum.materials.bsdf import data_form, refuse
+from daylum.materials.families import LOBES, Family
+from daylum.materials.klems import KlemsMaterial
+from daylum.materials.wgmd import WGMDMaterial
 from daylum.modifiers.base import (
     cal_program,
     data_program,
@@ -40,6 +46,7 @@ from daylum.modifiers.base import (
     transform,
 )
 from daylum.modifiers.data import guarded, load_grid
+from daylum.modifiers.patterns import PatternChain
 
 TYPES = ("plasfunc", "metfunc", "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc")
 
@@ -94,6 +101,11 @@ class FuncMaterial:
             self.coords = [self.prog.function(x) for x in p.sargs[3:3 + nd]]
             self.xf = transform(mod, 3 + nd)
 
+    @staticmethod
+    def make_lobes(mats, fms, mm, P, D, Ng, n, col, T, surf):
+        """The BSDF of plasfunc ... BRTDfunc materials mm at k hits."""
+        return FuncLobes(fms, mm, P, D, Ng, n, col)
+
     def directional(self, env: dict, wi: np.ndarray) -> np.ndarray:
         """Directional function values (k, 3) (before spec/colour factors) for light
         directions wi (k, 3, world) at lanes env (world variables)."""
@@ -118,11 +130,8 @@ class FuncMaterial:
 
 def compile_params(mod) -> dict:
     """Material-table row fields of a function/data material."""
-    from daylum.materials import kinds
-
     fm = FuncMaterial(mod)
-    return {"kind": kinds.FUNC, "funcmat": fm,
-            "color": getattr(fm, "color", np.ones(3))}
+    return {"funcmat": fm, "color": getattr(fm, "color", np.ones(3))}
 
 
 class FuncLobes:
@@ -246,63 +255,38 @@ class FuncLobes:
 
 
 def compile_material(mod) -> dict:
-    """Material-table row fields of a function/data material or ashik2 (kind FUNC)."""
-    from daylum.materials import kinds
-
-    if mod.prim.type in ("BSDF", "aBSDF"):
-        from daylum.materials.bsdf import data_form, refuse
-
+    """Material-table row fields of a function/data material, ashik2, a Klems BSDF or
+    WGMDfunc (kind FUNC; the material object in ``funcmat``)."""
+    t = mod.prim.type
+    if t in ("BSDF", "aBSDF"):
         if data_form(file_arg(mod, 0)).startswith("Klems"):
-            from daylum.materials.klems import KlemsMaterial
-
             fm = KlemsMaterial(mod)
-            return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
+            return {"funcmat": fm, "color": fm.color}
         refuse(mod)
-    if mod.prim.type == "WGMDfunc":
-        from daylum.materials.wgmd import WGMDMaterial
-        from daylum.modifiers.patterns import PatternChain
-
+    if t == "WGMDfunc":
         fm = WGMDMaterial(mod)   # evaluates its own modifiers (unturned normal, per component)
-        return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color, "chain": PatternChain([])}
-    if mod.prim.type == "aBSDF":
-        from daylum.materials.bsdf import refuse
-
-        refuse(mod)
-    if mod.prim.type == "ashik2":
-        from daylum.materials.ashik import AshikMaterial
-
+        return {"funcmat": fm, "color": fm.color, "chain": PatternChain([])}
+    if t == "ashik2":
         fm = AshikMaterial(mod)
-        return {"kind": kinds.FUNC, "funcmat": fm, "color": fm.color}
+        return {"funcmat": fm, "color": fm.color}
     return compile_params(mod)
 
 
 def lobes(mats, mm, i, H, D, n, col):
-    """BSDF at hits i (materials mm, ray dirs D, shading normals n, colours col): FuncLobes,
-    AshikLobes or KlemsLobes, behind one router when a slice holds several kinds."""
-    from daylum.materials.ashik import AshikLobes
-    from daylum.materials.klems import KlemsLobes
-
+    """BSDF at hits i (materials mm, ray dirs D, shading normals n, colours col): each
+    material object's ``make_lobes``, behind one router when a slice holds several kinds."""
     fms = mats.funcmats
-    kind = np.array([{"ashik2": 1, "BSDF": 2, "WGMDfunc": 3}.get(fms[x].type, 0) for x in mm],
-                    np.int64)
-    P, Ng, T = H.P[i], H.N[i], H.t[i]
+    P, Ng, T, surf = H.P[i], H.N[i], H.t[i], H.surf[i]
+    cls = np.array([type(fms[x]).__name__ for x in mm])
+    names = np.unique(cls)
 
-    def make(code, a):
-        if code == 1:
-            return AshikLobes(fms, mm[a], P[a], D[a], n[a], col[a], T[a])
-        if code == 2:
-            return KlemsLobes(fms, mm[a], P[a], D[a], Ng[a], n[a], col[a], T[a])
-        if code == 3:
-            from daylum.materials.wgmd import WGMDLobes
+    def make(a):
+        return type(fms[mm[a[0]]]).make_lobes(mats, fms, mm[a], P[a], D[a], Ng[a], n[a],
+                                               col[a], T[a], surf[a])
 
-            return WGMDLobes(mats, fms, mm[a], P[a], D[a], Ng[a], T[a], H.surf[i][a])
-        return FuncLobes(fms, mm[a], P[a], D[a], Ng[a], n[a], col[a])
-
-    codes = np.unique(kind)
-    if len(codes) == 1:
-        return make(int(codes[0]), np.arange(len(mm)))
-    return _Router([(np.flatnonzero(kind == c), make(int(c), np.flatnonzero(kind == c)))
-                    for c in codes], len(mm))
+    if len(names) == 1:
+        return make(np.arange(len(mm)))
+    return _Router([(a, make(a)) for a in (np.flatnonzero(cls == c) for c in names)], len(mm))
 
 
 class _Router:
@@ -335,3 +319,46 @@ class _Router:
             for o, r in zip(out, res):
                 o[lanes] = r
         return tuple(out)
+
+
+class _Functional(Family):
+    """Function and data materials (plasfunc ... BRTDfunc), ashik2, Klems BSDFs, WGMDfunc:
+    each material object brings its lobes (``make_lobes``) and, where shadow rays pass it,
+    its straight transmission (``shadow_pass``)."""
+
+    name, kind, event = "function", kinds.FUNC, LOBES
+
+    def compile(self, builder, mod) -> dict:
+        return compile_material(mod)
+
+    def lobes(self, mats, mm, i, H, D, n, col):
+        return lobes(mats, mm, i, H, D, n, col)
+
+    def shadow_pass(self, mats, m, D, N, P, t, colours):
+        """aBSDF's through part and WGMDfunc's smooth transmission (their ``shadow_pass``),
+        BRTDfunc's straight transmission expressions (rtrace lets shadow rays through with
+        them; negative values clip to 0); transfunc and transdata block shadow rays in
+        rtrace, and so they do here."""
+        T = np.zeros((len(m), 3))
+        if P is None:
+            return T
+        for mid in np.unique(m):
+            fm = mats.funcmats.get(int(mid))
+            j = np.flatnonzero(m == mid)
+            sp = getattr(fm, "shadow_pass", None)
+            n = np.where((dot(D[j], N[j]) < 0)[:, None], N[j], -N[j])
+            if sp is not None:
+                T[j] = sp(P[j], D[j], N[j], t[j])
+                if getattr(fm, "shadow_patterned", False):
+                    T[j] *= colours(j, n)
+            elif getattr(fm, "type", "") == "BRTDfunc":
+                lob = FuncLobes(mats.funcmats, np.full(len(j), mid), P[j], D[j], N[j], n,
+                                colours(j, n))
+                T[j] = np.maximum(lob.cts, 0.0)
+        return T
+
+    def diffuses_through(self, mats, m: int) -> bool:
+        return bool(getattr(mats.funcmats.get(int(m)), "scatters_through", False))
+
+
+FAMILY = _Functional()

@@ -170,6 +170,11 @@ class KlemsMaterial:
         #: shadow_pass is to be multiplied by the material's pattern colour (daylum.trace.shadow)
         self.shadow_patterned = self.absdf     # (a thick BSDF passes them unaltered)
 
+    @staticmethod
+    def make_lobes(mats, fms, mm, P, D, Ng, n, col, T, surf):
+        """The BSDF of Klems-basis BSDF materials mm at k hits."""
+        return KlemsLobes(fms, mm, P, D, Ng, n, col, T)
+
     def frame(self, P, D, Ng, T):
         """Local axes x, y, z (k, 3) with z = Ng and y along the up vector."""
         from daylum.modifiers.base import vector_to_world

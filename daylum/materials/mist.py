@@ -24,6 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from daylum.errors import SceneError
+from daylum.materials import kinds
+from daylum.materials.families import Passing
 
 
 @dataclass(frozen=True)
@@ -69,3 +71,15 @@ def phase(g: float, cos: np.ndarray) -> np.ndarray:
     light's direction of travel before and after)."""
     d = 1.0 + g * g - 2.0 * g * cos
     return (1.0 - g * g) / (4.0 * np.pi * d * np.sqrt(d))
+
+
+class _Mist(Passing):
+    """The boundary of a participating medium: rays pass it (``daylum.trace.medium``)."""
+
+    name, kind = "mist", kinds.MIST
+
+    def compile(self, builder, mod) -> dict:
+        return {"mist": compile_params(mod)}
+
+
+FAMILY = _Mist()

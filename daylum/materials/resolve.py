@@ -13,22 +13,23 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.core.rng import Dim, uniform
+from daylum.materials import kinds
+from daylum.materials.families import MIXTURE, Family
+from daylum.modifiers import frames
 from daylum.modifiers.base import fail, ray_env
+from daylum.modifiers.mixture import MixCoefficient
+from daylum.modifiers.texture import perturbed_normal
 
 MAX_NESTING = 32
 
 
 def mixture_row(builder, mod) -> dict:
     """Material-table row fields of a mixture of materials (adds fore/background rows)."""
-    from daylum.materials import kinds
-    from daylum.modifiers.mixture import MixCoefficient
-
     if mod.modifier is not None:
         raise fail(mod, "a mixture of materials cannot have a modifier (inappropriate "
                         f"modifier '{mod.modifier.prim.id}')")
     refs = tuple(getattr(mod, "refs", ()) or ()) + (None, None)
-    return {"kind": kinds.MIXTURE, "mixture": (MixCoefficient(mod), builder.add(refs[0]),
-                                               builder.add(refs[1]))}
+    return {"mixture": (MixCoefficient(mod), builder.add(refs[0]), builder.add(refs[1]))}
 
 
 def choose(mats, m: np.ndarray, D, H, keys) -> np.ndarray:
@@ -36,8 +37,6 @@ def choose(mats, m: np.ndarray, D, H, keys) -> np.ndarray:
 
     m (n,) material ids at hits H (P, N, t), ray directions D (n, 3), the hits' vertex keys
     (n,) for the per-lane choice (``daylum.core.rng.segment_keys``)."""
-    from daylum.materials import kinds
-
     mixtures = getattr(mats, "mixtures", None)
     if not mixtures:
         return m
@@ -65,8 +64,6 @@ def pattern_and_normal(mats, m, i, H, D, n):
 
     n (k, 3): the geometric normal turned towards the ray. Patterns see that normal (as in
     Radiance, which turns the surface before applying modifiers); textures perturb it."""
-    from daylum.modifiers.texture import perturbed_normal
-
     mult = np.ones((len(i), 3))
     out_n = n
     mm = m[i]
@@ -90,8 +87,6 @@ def shadow_mix(mats, m, D, N, from_glow, P, t, coefficients, surf=None):
     mixture: coef T(foreground) + (1 - coef) T(background), as Radiance blends them.
 
     coefficients(mats, m, D, N, from_glow, P=None, t=None): the tracer's pass-through rule."""
-    from daylum.materials import kinds
-
     T = np.zeros((len(m), 3))
     mix = mats.kind[m] == kinds.MIXTURE
     t = np.broadcast_to(np.asarray(t, float), (len(m),))
@@ -119,8 +114,6 @@ def shadow_mix(mats, m, D, N, from_glow, P, t, coefficients, surf=None):
 
 def _evaluate(mats, chain, surf, P, D, N, T):
     """chain.evaluate_full at hits, instanced surfaces in their instance's coordinates."""
-    from daylum.modifiers import frames
-
     groups = frames.split(mats, surf)
     if not groups:
         return chain.evaluate_full(P, D, N, T)
@@ -142,8 +135,6 @@ def _evaluate(mats, chain, surf, P, D, N, T):
 
 def _coef(mats, coef, surf, P, D, N, T):
     """Mixture coefficient at hits, instanced surfaces in their instance's coordinates."""
-    from daylum.modifiers import frames
-
     groups = frames.split(mats, surf)
     if not groups:
         return coef(ray_env(P, D, N, T))
@@ -177,3 +168,16 @@ def material_colours(mats, m, P, D, N, T, surf=None) -> np.ndarray:
             mult[s] = (chain.evaluate(P[s], D[s], N[s], T[s]) if surf is None else
                        chain_colour(mats, chain, surf[s], P[s], D[s], N[s], T[s]))
     return mult
+
+
+class _Mixture(Family):
+    """A mixture of two materials: one of them chosen per lane before shading (``choose``),
+    shadow rays passing by the mixture of their transmissions (``shadow_mix``)."""
+
+    name, kind, event = "mixture", kinds.MIXTURE, MIXTURE
+
+    def compile(self, builder, mod) -> dict:
+        return mixture_row(builder, mod)
+
+
+FAMILY = _Mixture()

@@ -10,17 +10,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from daylum.errors import SceneError
-from daylum.materials import dielectric, glass, kinds, mirror, ward
+from daylum.materials import kinds
+from daylum.materials.families import VOID, Family, family_of
 from daylum.modifiers.patterns import PatternChain, compile_between, compile_chain
-
-FUNCMAT_TYPES = ("plasfunc", "metfunc", "transfunc", "plasdata", "metdata", "transdata",
-                 "BRTDfunc", "ashik2", "BSDF", "aBSDF", "WGMDfunc")
-
-PRISM_TYPES = ("prism1", "prism2", "direct1")
-_WARD_TYPES = ("plastic", "metal", "trans", "plastic2", "metal2", "trans2")
-_EMIT_TYPES = {"light": kinds.LIGHT, "spotlight": kinds.SPOT, "glow": kinds.GLOW,
-               "illum": kinds.ILLUM}
 
 
 @dataclass
@@ -59,16 +51,18 @@ class MaterialTable:
     orients: dict = field(default_factory=dict)     # anisotropic id -> Orientation (per hit)
     surf_inst: np.ndarray | None = None   # per surface: index into inst_frames, -1 top level
     inst_frames: list = field(default_factory=list)  # (M, M^-1, scale) of instances
+    families: dict = field(default_factory=dict)    # kind code -> materials.families.Family
+    patterned: np.ndarray | None = None   # per material: has a pattern chain
 
-    @property
-    def has_patterns(self) -> np.ndarray:
-        return np.array([bool(c) for c in self.chains])
+    def family(self, kind: int) -> Family:
+        return self.families[int(kind)]
 
 
 class _Builder:
     def __init__(self):
         self.rows: list[dict] = [{"kind": kinds.VOID, "name": "void", "mod": None}]
         self.ids: dict[int, int] = {}
+        self.families: dict[int, Family] = {kinds.VOID: VOID}
 
     def add(self, mod) -> int:
         if mod is None:
@@ -118,60 +112,11 @@ class _Builder:
         return mid
 
     def _compile(self, mod, mid) -> dict:
-        p = mod.prim
-        t = p.type
+        fam = family_of(mod)
+        self.families[fam.kind] = fam
         row: dict = {"chain": compile_chain(mod)}
-        if t in _WARD_TYPES:
-            row["kind"] = kinds.WARD
-            row.update(ward.compile_params(mod))
-        elif t == "mirror":
-            row["kind"] = kinds.MIRROR
-            row.update(mirror.compile_params(mod))
-            refs = getattr(mod, "refs", ()) or ()
-            has_alt = len(p.sargs) >= 1
-            row["alt"] = (self.add(refs[0]) if refs and refs[0] is not None else 0) \
-                if has_alt else -1
-        elif t == "glass":
-            row["kind"] = kinds.GLASS
-            row.update(glass.compile_params(mod))
-        elif t in ("dielectric", "interface"):
-            row["kind"] = kinds.DIELECTRIC
-            d = dielectric.compile_params(mod)
-            row.update(color=d["in_color"], index=d["in_n"], out_color=d["out_color"],
-                       out_index=d["out_n"])
-        elif t == "mist":
-            from daylum.materials.mist import compile_params as mist_params
-
-            row["kind"] = kinds.MIST
-            row["mist"] = mist_params(mod)
-        elif t == "antimatter":
-            row["kind"] = kinds.ANTIMATTER
-            row["anti"] = list(getattr(mod, "refs", ()) or ())
-        elif t in _EMIT_TYPES:
-            row["kind"] = _EMIT_TYPES[t]
-            row.update(_emitter_params(mod))
-            if t == "illum":
-                refs = getattr(mod, "refs", ()) or ()
-                row["alt"] = self.add(refs[0]) if refs and refs[0] is not None else 0
-        elif mod.spec.role == "mixture":
-            from daylum.materials.resolve import mixture_row
-
-            row.update(mixture_row(self, mod))
-        elif t in PRISM_TYPES:
-            from daylum.materials.prism import compile_params as prism_params
-
-            row.update(prism_params(mod))
-        elif t in FUNCMAT_TYPES:
-            from daylum.materials.funcmat import compile_material
-
-            row.update(compile_material(mod))
-        elif t in kinds.FUNCTION_TYPES:
-            raise SceneError(
-                f"material type {t} ('{p.id}') is not supported yet: function- and data-driven "
-                "materials arrive in a later issue", p.file, p.line)
-        else:
-            raise SceneError(f"'{p.id}' of type {t} is not a material daylum can trace",
-                             p.file, p.line)
+        row.update(fam.compile(self, mod))
+        row["kind"] = fam.kind
         return row
 
     def table(self, surf_mat: np.ndarray) -> MaterialTable:
@@ -197,7 +142,9 @@ class _Builder:
             spot_cos=col("spot_cos", -1.0), spot_aim=col("spot_aim", 0.0, (3,)),
             spot_flen=col("spot_flen", 0.0), alt=col("alt", -1).astype(int),
             chains=[r.get("chain", PatternChain([])) for r in self.rows], surf_mat=surf_mat,
+            families=dict(sorted(self.families.items())),
         )
+        tab.patterned = np.array([bool(c) for c in tab.chains], dtype=bool)
         for i, r in enumerate(self.rows):
             if "mixture" in r:
                 tab.mixtures[i] = r["mixture"]
@@ -215,36 +162,6 @@ class _Builder:
                 tab.anti_first[i] = self.ids.get(id(targets[0]), 0) if targets and \
                     targets[0] is not None else 0
         return tab
-
-
-MAX_RADIANCE = 1e30  # W/sr/m2; a 1 mm bulb of 1e6 lm is about 1e11
-
-
-def _emitter_params(mod) -> dict:
-    p = mod.prim
-    r = p.rargs
-    need = {"light": 3, "illum": 3, "glow": 4, "spotlight": 7}[p.type]
-    if len(r) != need:
-        raise SceneError(f"{p.type} '{p.id}' needs {need} real arguments, got {len(r)}",
-                         p.file, p.line)
-    out = {"color": np.array(r[:3], float)}
-    if not np.all(np.abs(out["color"]) <= MAX_RADIANCE):
-        raise SceneError(f"{p.type} '{p.id}': radiance beyond {MAX_RADIANCE:g} W/sr/m2 (the "
-                         "squares of the tracer's sums would overflow; Radiance's own float "
-                         "colours end at 3.4e38)", p.file, p.line)
-    if p.type == "glow":
-        out["maxrad"] = float(r[3])
-    if p.type == "spotlight":
-        ang = float(r[3])
-        if ang <= 0:
-            raise SceneError(f"spotlight '{p.id}' has a zero cone angle", p.file, p.line)
-        aim = np.array(r[4:7], float)
-        flen = float(np.linalg.norm(aim))
-        if flen == 0:
-            raise SceneError(f"spotlight '{p.id}' has a zero direction vector", p.file, p.line)
-        out.update(spot_cos=float(np.cos(np.radians(ang) / 2)), spot_aim=aim / flen,
-                   spot_flen=flen)
-    return out
 
 
 def compile_materials(geom, scene=None) -> MaterialTable:

@@ -19,6 +19,8 @@ from daylum.core import rows
 from daylum.core.sampling import dot, frame, normalize
 from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.errors import SceneError
+from daylum.materials import kinds
+from daylum.materials.families import LOBES, Family
 
 TINY = 1e-6
 FRESNEL_OFFSET = 0.00287989916
@@ -249,3 +251,48 @@ class _Sub:
         v = getattr(self._lobes, name)[self._sel]
         setattr(self, name, v)
         return v
+
+
+class _Ward(Family):
+    """plastic, metal, trans and their anisotropic forms: Lambertian plus Gaussian lobes."""
+
+    name, kind, event = "ward", kinds.WARD, LOBES
+
+    def compile(self, builder, mod) -> dict:
+        return compile_params(mod)
+
+    def lobes(self, mats, mm, i, H, D, n, col):
+        udir = mats.udir[mm] if np.any(mats.udir[mm] != 0) else None
+        if mats.orients and any(int(x) in mats.orients for x in np.unique(mm)):
+            from daylum.modifiers.orient import orient_dirs
+
+            udir = orient_dirs(mats, mm, i, H, D, n, udir)
+        return Lobes(col, mats.spec[mm], mats.au[mm], mats.av[mm], mats.trans[mm],
+                     mats.tspec[mm], mats.metal[mm], udir, n, -D)
+
+    def shadow_pass(self, mats, m, D, N, P, t, colours):
+        """Smooth specular transmission passes shadow rays (rough or none: they stop)."""
+        T = np.zeros((len(m), 3))
+        w = np.flatnonzero((mats.trans[m] > 0) & (mats.tspec[m] > 0) & (mats.au[m] <= TINY)
+                           & (mats.av[m] <= TINY))
+        if len(w):
+            mw = m[w]
+            n = N[w] * np.where(dot(D[w], N[w]) < 0, 1.0, -1.0)[:, None]
+            lob = Lobes(mats.color[mw], mats.spec[mw], mats.au[mw], mats.av[mw],
+                        mats.trans[mw], mats.tspec[mw], mats.metal[mw], None, n, -D[w])
+            T[w] = lob.cts * colours(w, n)
+        return T
+
+    def cacheable(self, mats, m):
+        """Plain Lambertian reflectors (no specular, no transmission) that reflect something
+        (a black surface needs no records)."""
+        return (mats.spec[m] <= 0) & (mats.trans[m] <= 0) & (mats.color[m] @ RGB_Y_WEIGHTS > 0)
+
+    def see_through(self, mats, m: int) -> bool:
+        return bool(mats.trans[m] > 0 and mats.tspec[m] > 0 and mats.au[m] <= TINY)
+
+    def diffuses_through(self, mats, m: int) -> bool:
+        return bool(mats.trans[m] > 0 and mats.tspec[m] < 1)
+
+
+FAMILY = _Ward()

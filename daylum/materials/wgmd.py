@@ -83,6 +83,11 @@ class WGMDMaterial:
         self.chains = [None if ref is None else self.own if ref is own else
                        PatternChain(compile_list(ref)) for ref in refs[:3]]
 
+    @staticmethod
+    def make_lobes(mats, fms, mm, P, D, Ng, n, col, T, surf):
+        """The BSDF of WGMDfunc materials mm at k hits (its own modifiers, unturned normal)."""
+        return WGMDLobes(mats, fms, mm, P, D, Ng, T, surf)
+
     def shadow_pass(self, P, D, N, t) -> np.ndarray:
         """Transmission (k, 3) of shadow rays D (k, 3) hitting at P with surface normals N:
         the smooth specular transmission (0 when ts is rough or zero), straight through as

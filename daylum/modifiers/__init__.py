@@ -8,62 +8,25 @@ materials are resolved per lane before shading by :mod:`daylum.materials.resolve
 
 from __future__ import annotations
 
-from daylum.errors import SceneError
+import importlib
 
-#: pattern and texture types handled here (brightfunc/colorfunc live in materials.patterns)
-TYPES = ("brightdata", "colordata", "colorpict", "brighttext", "colortext", "texfunc",
-         "texdata", "mixfunc", "mixdata", "mixpict", "mixtext", "spectrum", "specfile",
-         "specfunc", "specdata", "specpict")
+from daylum.errors import SceneError
 
 
 def compile_modifier(mod):
-    """One pattern/texture/mixture-of-patterns primitive, compiled (``apply(env, acc)``)."""
-    t = mod.prim.type
-    if t in ("brightdata", "colordata"):
-        from daylum.modifiers.data import DataPattern
-
-        return DataPattern(mod)
-    if t == "colorpict":
-        from daylum.modifiers.picture import PictPattern
-
-        return PictPattern(mod)
-    if t in ("brighttext", "colortext"):
-        from daylum.modifiers.text import TextPattern
-
-        return TextPattern(mod)
-    if t == "texfunc":
-        from daylum.modifiers.texture import FuncTexture
-
-        return FuncTexture(mod)
-    if t == "texdata":
-        from daylum.modifiers.texture import DataTexture
-
-        return DataTexture(mod)
-    if t in ("mixfunc", "mixdata", "mixpict", "mixtext"):
-        from daylum.modifiers.mixture import PatternMix
-
-        refs = tuple(getattr(mod, "refs", ()) or ()) + (None, None)
-        return PatternMix(mod, compile_list(refs[0]), compile_list(refs[1]))
-    if t in ("spectrum", "specfile", "specfunc", "specdata", "specpict"):
-        from daylum.modifiers.spectral import compile_spectral
-
-        return compile_spectral(mod)
-    if t in ("brightfunc", "colorfunc"):
-        from daylum.modifiers.patterns import _FuncPattern
-
-        return _Wrapped(_FuncPattern(mod))
-    p = mod.prim
-    raise SceneError(f"'{p.id}' of type {t} cannot modify a material", p.file, p.line)
+    """One pattern, texture or mixture-of-patterns primitive, compiled (``apply(env, acc)``)
+    by the implementation its registry entry names (``TypeSpec.impl``)."""
+    impl = mod.spec.impl
+    if not impl:
+        p = mod.prim
+        raise SceneError(f"'{p.id}' of type {p.type} cannot modify a material", p.file, p.line)
+    if impl not in _IMPL:
+        module, name = impl.split(":")
+        _IMPL[impl] = getattr(importlib.import_module(module), name)
+    return _IMPL[impl](mod)
 
 
-class _Wrapped:
-    """brightfunc/colorfunc (the tracer's own) in the apply(env, acc) form."""
-
-    def __init__(self, pat):
-        self.pat = pat
-
-    def apply(self, env, acc):
-        acc["col"] *= self.pat(env)
+_IMPL: dict = {}
 
 
 def compile_list(mod, limit: int = 256) -> list:

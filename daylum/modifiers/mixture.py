@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.modifiers import apply_list, compile_list
 from daylum.modifiers.base import (
     cal_program,
     data_program,
@@ -94,8 +95,6 @@ class PatternMix:
         self.perturbs = any(getattr(x, "perturbs", False) for x in fore + back)
 
     def apply(self, env: dict, acc: dict) -> None:
-        from daylum.modifiers import apply_list
-
         n = len(env["Dx"])
         c = self.coef(env)[:, None]
         res = []
@@ -105,3 +104,9 @@ class PatternMix:
             res.append(a)
         acc["col"] *= c * res[0]["col"] + (1 - c) * res[1]["col"]
         acc["pert"] += c * res[0]["pert"] + (1 - c) * res[1]["pert"]
+
+
+def compile_pattern_mix(mod) -> PatternMix:
+    """A mixture of patterns or textures: its foreground and background chains compiled."""
+    refs = tuple(getattr(mod, "refs", ()) or ()) + (None, None)
+    return PatternMix(mod, compile_list(refs[0]), compile_list(refs[1]))

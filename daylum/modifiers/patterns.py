@@ -3,7 +3,8 @@
 A pattern chain (the modifiers of a material, outward) is compiled once; evaluating it on n
 hit lanes gives an (n, 3) colour multiplier. brightfunc and colorfunc are evaluated with
 ``daylum.cal`` on the ray variables in the pattern's own coordinates (its xform arguments);
-the other pattern/texture types arrive with a later issue and give an error naming them.
+every other pattern, texture and mixture type is compiled by the implementation its registry
+entry names (``daylum.modifiers.compile_modifier``).
 """
 
 from __future__ import annotations
@@ -11,15 +12,11 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.errors import SceneError
-from daylum.modifiers import TYPES as MODIFIER_TYPES
+from daylum.modifiers import compile_modifier
 from daylum.modifiers.base import to_local
 
-SUPPORTED = ("brightfunc", "colorfunc")
-LATER = ("texfunc", "texdata", "colordata", "brightdata", "colorpict", "colortext",
-         "brighttext", "mixfunc", "mixdata", "mixpict", "mixtext")
 
-
-class _FuncPattern:
+class FuncPattern:
     """One brightfunc or colorfunc primitive, compiled."""
 
     def __init__(self, mod):
@@ -48,6 +45,9 @@ class _FuncPattern:
             return np.repeat(vals[0][:, None], 3, axis=1)
         return np.column_stack(vals)
 
+    def apply(self, env: dict, acc: dict) -> None:
+        acc["col"] *= self(env)
+
 
 class PatternChain:
     """The patterns modifying one material, applied as a product of colour multipliers."""
@@ -73,10 +73,7 @@ class PatternChain:
         env = ray_env(P, D, N, T)
         acc = {"col": np.ones((n, 3)), "pert": np.zeros((n, 3))}
         for pat in self.patterns:
-            if hasattr(pat, "apply"):
-                pat.apply(env, acc)
-            else:
-                acc["col"] *= pat(env)
+            pat.apply(env, acc)
         return acc["col"], acc["pert"]
 
     @property
@@ -97,21 +94,7 @@ def compile_between(head, stop, mod) -> list:
     m = head
     seen = 0
     while m is not None and m is not stop and seen < 64:
-        t = m.prim.type
-        if t in SUPPORTED:
-            pats.append(_FuncPattern(m))
-        elif t in MODIFIER_TYPES:
-            from daylum.modifiers import compile_modifier
-
-            pats.append(compile_modifier(m))
-        elif t in LATER:
-            raise SceneError(
-                f"{t} '{m.prim.id}' (modifying '{mod.prim.id}') is not supported yet "
-                "(function/data patterns, textures and mixtures arrive in a later issue)",
-                m.prim.file, m.prim.line)
-        else:
-            raise SceneError(f"'{m.prim.id}' of type {t} cannot modify a material",
-                             m.prim.file, m.prim.line)
+        pats.append(compile_modifier(m))
         m = m.modifier
         seen += 1
     return pats

@@ -32,7 +32,6 @@ import numpy as np
 
 from daylum.core.rng import Dim, lane_keys, uniform
 from daylum.core.sampling import cosine_hemisphere, dot
-from daylum.materials import kinds
 
 LUM = np.array([0.265, 0.670, 0.065])
 #: grids with at least this many sensors use the cache when ``cache`` is "auto"
@@ -71,9 +70,14 @@ class Stage:
 
 def cacheable(mats, m: np.ndarray) -> np.ndarray:
     """(n,) bool: materials m are plain Lambertian reflectors (no specular, no transmission)
-    that reflect something (a black surface needs no records)."""
-    return (mats.kind[m] == kinds.WARD) & (mats.spec[m] <= 0) & (mats.trans[m] <= 0) & \
-        (mats.color[m] @ LUM > 0)
+    that reflect something (a black surface needs no records): their family says so."""
+    out = np.zeros(len(m), bool)
+    k = mats.kind[m]
+    for kind, fam in mats.families.items():
+        j = np.flatnonzero(k == kind)
+        if len(j):
+            out[j] = fam.cacheable(mats, m[j])
+    return out
 
 
 def _cosine_rays(ctx, rows, idx, seed, count):

@@ -28,20 +28,6 @@ from daylum.materials.resolve import chain_colour
 from daylum.trace.nee import ALL_SOURCES
 
 
-def bent_mis_state(S, newS, i: np.ndarray, refl: np.ndarray) -> None:
-    """Record, for the lanes i refracted by a dielectric (those where ``refl`` is False), the
-    direction that left their last scattering point (``d0``; ``p0`` marks that point)."""
-    if S.d0 is None:
-        for T in (S, newS):
-            T.d0 = np.zeros_like(S.d)
-            T.p0 = np.full_like(S.prev, np.nan)
-    j = i[~refl]
-    fresh = ~np.all(S.p0[j] == S.prev[j], axis=1)
-    j = j[fresh]
-    newS.d0[j] = S.d[j]
-    newS.p0[j] = S.prev[j]
-
-
 def _bent(S) -> np.ndarray:
     """(n,) bool: the lanes refracted since their last scattering point."""
     if S.d0 is None:

@@ -11,7 +11,7 @@ last diffuse/glossy sampling (for MIS), ``delta`` (last event specular), ``prev`
 scattering point), ``full`` (all local sources were sampled there), ``depth`` (diffuse/glossy
 events so far), ``seg`` (segments traced), ``key`` (random stream), ``primary`` (camera ray
 not yet scattered), ``beta0`` (starting throughput, for roulette); camera rays also carry
-``splits`` (times the path was split in two at glass, see ``_shade_glass``).
+``splits`` (times the path was split in two at glass, see ``daylum.materials.glass``).
 """
 
 from __future__ import annotations
@@ -20,21 +20,18 @@ import numpy as np
 
 from daylum.core import rows
 from daylum.core.rng import Dim, r2, segment_keys, uniform
-from daylum.core.sampling import cosine_hemisphere, dot, reflect
+from daylum.core.sampling import cosine_hemisphere, dot
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.geometry.hits import offset_origins
-from daylum.materials import dielectric, glass, kinds
+from daylum.materials import kinds
+from daylum.materials.families import EMIT, LOBES, MIXTURE, PASS
 from daylum.materials.resolve import choose as choose_mixtures
-from daylum.materials.resolve import material_colours, pattern_and_normal
+from daylum.materials.resolve import pattern_and_normal
 from daylum.materials.ward import Lobes
 from daylum.trace import antimatter
-from daylum.trace.emission import bent_mis_state, distant_hits, emitter_hits
+from daylum.trace.emission import distant_hits, emitter_hits
 from daylum.trace.nee import nee
-from daylum.trace.state import PathState, camera_paths, sensor_paths
-
-#: A camera ray is split at glass (both the reflected and the transmitted ray traced, as
-#: rpict does) at most this many times; later glass hits pick one branch at random.
-MAX_GLASS_SPLITS = 3
+from daylum.trace.state import PathState, Shading, camera_paths, sensor_paths
 
 
 class Context:
@@ -225,26 +222,26 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None) -> N
         newS = S.shallow()
         if np.any(k == kinds.PRISM):
             newS.d = S.d.copy()
-        spawn: list[PathState] = []              # extra lanes made by splitting (glass)
-        em = np.isin(k, kinds.EMITTERS)
+        spawn: list[PathState] = []         # extra lanes made by splitting (glass)
+        b = Shading(ctx, S, H, m, newS, keep, out, bounces, spawn)
+        em = np.isin(k, _emitting(mats))
         if np.any(em):
             emitter_hits(ctx, S.take(em), H.take(em), m[em], out)
-        # invisible surfaces and antimatter: straight through, MIS state unchanged
-        thru = (k == kinds.VOID) | (k == kinds.ANTIMATTER) | (k == kinds.MIST)
-        if np.any(thru):
-            i = np.flatnonzero(thru)
-            newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], S.d[i])
-            keep[i] = True
-        # a boolean mask per family (a handful of them) costs less than sorting the lanes
-        for fam, fn in ((kinds.WARD, _shade_ward), (kinds.MIRROR, _shade_mirror),
-                        (kinds.GLASS, _shade_glass), (kinds.DIELECTRIC, _shade_dielectric),
-                        (kinds.FUNC, _shade_func), (kinds.PRISM, _shade_prism)):
-            i = np.flatnonzero(k == fam)
-            if len(i):
-                if fn is _shade_glass:
-                    fn(ctx, S, H, m, i, newS, keep, out, bounces, spawn)
-                else:
-                    fn(ctx, S, H, m, i, newS, keep, out, bounces)
+        # a boolean mask per family (a handful of them) costs less than sorting the lanes;
+        # families in the order of their kind codes
+        for kind, fam in mats.families.items():
+            if fam.event in (EMIT, MIXTURE):
+                continue
+            i = np.flatnonzero(k == kind)
+            if len(i) == 0:
+                continue
+            if fam.event == PASS:  # invisible, antimatter, mist: straight on, MIS unchanged
+                newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], S.d[i])
+                keep[i] = True
+            elif fam.event == LOBES:
+                _scatter(b, i, fam)
+            else:
+                fam.shade(b, i)
         if spawn:
             # state a later family added (a dielectric's d0/p0) after the split gets its
             # neutral value in the split lanes
@@ -255,160 +252,43 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None) -> N
         S = newS.take(keep)
 
 
-def _pattern(mats, m, i, H, S):
-    """Colour multipliers (len(i), 3) of the patterns on materials m[i] at the hits i
-    (instanced surfaces in their instance's coordinates, as for every other material)."""
-    return material_colours(mats, m[i], H.P[i], S.d[i], H.N[i], H.t[i], H.surf[i])
+def _emitting(mats) -> list[int]:
+    """Kind codes of the emitting families of a material table."""
+    return [k for k, f in mats.families.items() if f.event == EMIT]
 
 
-def _shade_mirror(ctx, S, H, m, i, newS, keep, out, bounces):
+def _scatter(b: Shading, i: np.ndarray, fam) -> None:
+    """The normal-material path at the lanes i: the family's lobes (with the patterns'
+    colour and normal), the irradiance cache where it serves, next-event estimation, then a
+    sampled direction with Russian roulette."""
+    ctx, S, H, m, newS = b.ctx, b.S, b.H, b.m, b.new
     mats = ctx.mats
-    # as in Radiance, the back of a mirror is black
-    i = i[dot(S.d[i], H.N[i]) < 0]
-    mult, nrm = pattern_and_normal(mats, m, i, H, S.d[i], H.N[i])
-    col = mats.color[m[i]] * mult
-    d = reflect(S.d[i], nrm)
-    newS.beta[i] = S.beta[i] * col
-    # one mirror reflection after a diffuse/glossy event: the sun behind it is a virtual source
-    single = ~S.delta[i] & (S.vm[i] == -1)
-    newS.vm[i] = np.where(single, H.surf[i], -2)
-    newS.d[i] = d
-    newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], d)
-    newS.delta[i] = True
-    newS.prev[i] = H.P[i]
-    keep[i] = rows.any_pos(newS.beta[i])
-
-
-def _shade_glass(ctx, S, H, m, i, newS, keep, out, bounces, spawn=None):
-    """Glass: transmitted straight through or reflected, one of them at random in proportion
-    to their luminance; a camera ray that has not scattered yet is split instead (the
-    reflected ray becomes a new lane, the lane itself goes on transmitted, each with its
-    exact weight), so that what is seen through and in a window is not a coin toss per
-    sample (the sky behind glass comes out as exact as rpict's)."""
-    mats = ctx.mats
-    D = S.d[i]
-    T, R = glass.coefficients(mats.color[m[i]], mats.index[m[i]], dot(D, H.N[i]))
-    T = T * _pattern(mats, m, i, H, S)  # as rtrace: patterns colour the transmission only
-    lt, lr = T @ LUM, R @ LUM
-    pt = np.where(lt + lr > 0, lt / np.maximum(lt + lr, 1e-300), 0.0)
-    u = uniform(S.vkey[i], Dim.GLASS)
-    tr = u < pt
-    split = np.zeros(len(i), bool)
-    if spawn is not None and S.splits is not None:
-        split = S.primary[i] & (S.splits[i] < MAX_GLASS_SPLITS) & (lt > 0) & (lr > 0)
-        tr = tr | split
-    d = np.where(tr[:, None], D, reflect(D, H.N[i]))
-    w = np.where(tr[:, None], T / np.maximum(pt, 1e-300)[:, None],
-                 R / np.maximum(1 - pt, 1e-300)[:, None])
-    w[split] = T[split]
-    if np.any(split):
-        j = i[split]
-        extra = newS.take(j)
-        dr = reflect(D[split], H.N[j])
-        extra.beta = S.beta[j] * R[split]
-        extra.d = dr
-        extra.o = offset_origins(H.P[j], H.N[j], H.eps[j], dr)
-        extra.delta[:] = True
-        extra.vm[:] = -2
-        extra.prev = H.P[j].copy()
-        extra.splits = S.splits[j] + 1
-        newS.splits[j] = S.splits[j] + 1
-        spawn.append(extra)
-    newS.beta[i] = S.beta[i] * w
-    newS.d[i] = d
-    newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], d)
-    # transmission is straight through: the MIS state of the last vertex stays valid
-    refl = ~tr
-    newS.delta[i[refl]] = True
-    newS.vm[i[refl]] = -2
-    newS.prev[i[refl]] = H.P[i[refl]]
-    keep[i] = rows.any_pos(newS.beta[i])
-
-
-def _shade_dielectric(ctx, S, H, m, i, newS, keep, out, bounces):
-    mats = ctx.mats
-    D = S.d[i]
-    Ng = H.N[i]
-    mm = m[i]
-    entering = dot(D, Ng) < 0
-    n = np.where(entering[:, None], Ng, -Ng)
-    n_in, n_out = mats.index[mm], mats.out_index[mm]
-    eta = np.where(entering, n_out / n_in, n_in / n_out)
-    cosi = -dot(D, n)
-    R, cost = dielectric.fresnel(np.clip(cosi, 0, 1), eta)
-    u = uniform(S.vkey[i], Dim.DIELECTRIC)
-    refl = u < R
-    d = np.where(refl[:, None], reflect(D, n), dielectric.refract(D, n, eta, cost))
-    d /= rows.norm(d)[:, None]
-    att = dielectric.absorption(mats.color[mm], mats.out_color[mm], entering, H.t[i])
-    # refraction is what shadow rays follow too (daylum.trace.shadow): the last vertex's MIS
-    # state stays, with the direction that left it (a reflection is specular); read before
-    # the lanes' new direction is written (newS shares S's arrays)
-    bent_mis_state(S, newS, i, refl)
-    newS.beta[i] = S.beta[i] * att
-    newS.d[i] = d
-    newS.o[i] = offset_origins(H.P[i], Ng, H.eps[i], d)
-    newS.delta[i[refl]] = True
-    newS.vm[i] = -2
-    newS.prev[i[refl]] = H.P[i[refl]]
-    keep[i] = rows.any_pos(newS.beta[i])
-
-
-def _shade_prism(ctx, S, H, m, i, newS, keep, out, bounces):
-    """prism1/prism2/direct1: the ray goes on redirected (``daylum.trace.redirect``)."""
-    from daylum.trace.redirect import shade_prism
-
-    shade_prism(ctx, S, H, m, i, newS, keep, out, bounces)
-
-
-def _shade_func(ctx, S, H, m, i, newS, keep, out, bounces):
-    """Function/data materials: the normal-material path with their own lobes."""
-    from daylum.materials.funcmat import lobes
-
-    _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=lobes)
-
-
-def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
-    mats = ctx.mats
+    bounces = b.bounces
     D = S.d[i]
     Ng = H.N[i]
     mm = m[i]
     n = np.where((dot(D, Ng) < 0)[:, None], Ng, -Ng)
     col = mats.color[mm]
-    patterned, oriented = _material_flags(ctx)
-    if np.any(patterned[mm]):
+    if np.any(mats.patterned[mm]):
         mult, n = pattern_and_normal(mats, m, i, H, D, n)
         col = col * mult
-    if make is not None:
-        lob = make(mats, mm, i, H, D, n, col)
-    else:
-        udir = mats.udir[mm] if np.any(mats.udir[mm] != 0) else None
-        if oriented is not None and np.any(oriented[mm]):
-            from daylum.modifiers.orient import orient_dirs
-
-            udir = orient_dirs(mats, mm, i, H, D, n, udir)
-        lob = Lobes(col, mats.spec[mm], mats.au[mm], mats.av[mm], mats.trans[mm],
-                    mats.tspec[mm], mats.metal[mm], udir, n, -D)
+    lob = fam.lobes(mats, mm, i, H, D, n, col)
     depth = S.depth[i]
-    seg = S.seg[i]
     keys = S.vkey[i]
-    lane = S.lane[i]
     beta = S.beta[i]
     done = np.zeros(len(i), bool)
     if S.gather is not None and np.any(S.gather[i]):
-        done = _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out,
-                       S.gather[i] & (depth <= bounces), mm)
+        done = _gather(b, i, Ng, n, lob, S.gather[i] & (depth <= bounces), fam)
         newS.gather[i] = False  # only a path's first diffuse hit uses the cache
     # next-event estimation (Radiance's direct component); none beyond the bounce limit
     doit = (depth <= bounces) & ~done
     if np.any(doit):
         j = np.flatnonzero(doit)
-        # a lane appears once among the live paths: += is np.add.at here, without its cost
-        out[lane[j]] += beta[j] * _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j)
+        b.add(i[j], beta[j] * _nee_at(ctx, S, H, i, Ng, keys, lob, j))
     # continue the path
     cont = (depth < bounces) & ~done
     if not np.any(cont):
-        keep[i] = False
+        b.keep[i] = False
         return
     u0 = uniform(keys, Dim.SCATTER, 0, 0)
     u1 = uniform(keys, Dim.SCATTER, 0, 1)
@@ -442,42 +322,23 @@ def _shade_ward(ctx, S, H, m, i, newS, keep, out, bounces, make=None):
     newS.full[ii] = S.primary[ii]
     newS.depth[ii] = depth[scat] + (~delta[scat]).astype(int)
     newS.primary[ii] = False
-    keep[i] = ok & rows.any_pos(nb)
-
-
-def _material_flags(ctx):
-    """Per material id: has a pattern chain (n,) bool, and has a per-hit orientation (n,)
-    bool or None; computed once per context."""
-    flags = getattr(ctx, "_material_flags", None)
-    if flags is None:
-        mats = ctx.mats
-        nm = len(mats.chains)
-        oriented = (np.array([x in mats.orients for x in range(nm)]) if mats.orients
-                    else None)
-        flags = (np.array([bool(c) for c in mats.chains], dtype=bool), oriented)
-        try:
-            ctx._material_flags = flags
-        except AttributeError:
-            pass
-    return flags
+    b.keep[i] = ok & rows.any_pos(nb)
 
 
 #: throughput (relative to a path's start) below which Russian roulette may end a path
 RR_THRESHOLD = 0.1
 
 
-def _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out, want, mm):
+def _gather(b: Shading, i, Ng, n, lob, want, fam):
     """End paths at the irradiance cache (``daylum.trace.cache``) where a record serves.
 
     At plain diffuse hits the light leaving is rho/pi * (direct light by next-event
     estimation at full weight + the records' interpolated E_rest). Returns (len(i),) bool:
     the lanes ended here.
     """
-    from daylum.trace.cache import LUM as _L
-    from daylum.trace.cache import cacheable
-
+    ctx, S, H = b.ctx, b.S, b.H
     done = np.zeros(len(i), bool)
-    cand = np.flatnonzero(want & cacheable(ctx.mats, mm))
+    cand = np.flatnonzero(want & fam.cacheable(ctx.mats, b.m[i]))
     if len(cand) == 0:
         return done
     cache = ctx.cache
@@ -486,13 +347,14 @@ def _gather(ctx, S, H, i, Ng, n, lob, keys, seg, lane, beta, out, want, mm):
     if len(j) == 0:
         return done
     rec, w = rec[ok], w[ok]
-    c = _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j, full_weight=True)
+    beta, lane = S.beta[i], S.lane[i]
+    c = _nee_at(ctx, S, H, i, Ng, S.vkey[i], lob, j, full_weight=True)
     rho = beta[j] * lob.cd[j] / np.pi
     Er = cache.value(rec, w)
-    np.add.at(out, lane[j], beta[j] * c + rho * Er)
+    np.add.at(b.out, lane[j], beta[j] * c + rho * Er)
     if ctx.cache_log is not None:
-        El = cache.E[rec] @ _L  # (q, K) luminance of the records used
-        num = np.einsum("qc,qkc,c->qk", rho, cache.E[rec], _L)
+        El = cache.E[rec] @ LUM  # (q, K) luminance of the records used
+        num = np.einsum("qc,qkc,c->qk", rho, cache.E[rec], LUM)
         g = np.where(El > 0, w * num / np.where(El > 0, El, 1.0), 0.0)
         used = w > 0
         ctx.cache_log.append((np.repeat(lane[j], used.sum(axis=1)), rec[used], g[used]))
@@ -510,7 +372,7 @@ def _nee_dims(ctx, H, idx, Ng, keys, sub, full, anti=None):
     return nee(ctx, H.P[idx], Ng, H.eps[idx], keys, sub.evalf, full=full, anti=anti)
 
 
-def _nee_at(ctx, S, H, i, Ng, keys, seg, lob, j, full_weight=False):
+def _nee_at(ctx, S, H, i, Ng, keys, lob, j, full_weight=False):
     """Next-event estimates (len(j), 3) at the hits i[j] with lobes lob (rows j): every
     source at camera rays' first hits, one chosen by power elsewhere. full_weight: the
     lobe's sampling pdf counts as 0, so the estimates take the whole light (no MIS share

@@ -18,9 +18,8 @@ import numpy as np
 
 from daylum.core.sampling import dot
 from daylum.geometry.hits import offset_origins
-from daylum.materials import dielectric, glass, kinds
+from daylum.materials import kinds
 from daylum.materials.resolve import material_colours
-from daylum.materials.ward import Lobes
 
 MAX_LAYERS = 12
 
@@ -47,62 +46,25 @@ def pass_coefficients(mats, m: np.ndarray, D: np.ndarray, N: np.ndarray, from_gl
         blocked = m < 0
         m = np.maximum(m, 0)
         k = np.where(blocked, -1, mats.kind[m])
-    T[(k == kinds.VOID) | (k == kinds.ANTIMATTER) | (k == kinds.MIST)] = 1.0
-    g = np.flatnonzero(k == kinds.GLASS)
-    if len(g):  # patterns colour the transmission for shadow rays too (as in rtrace)
-        tr, _ = glass.coefficients(mats.color[m[g]], mats.index[m[g]], dot(D[g], N[g]))
-        T[g] = tr * _colours(mats, m[g], D[g], N[g], P, t, surf, g)
-    w = np.flatnonzero(k == kinds.WARD)
-    if len(w):
-        mw = m[w]
-        sel = (mats.trans[mw] > 0) & (mats.tspec[mw] > 0) & (mats.au[mw] <= 1e-6) & \
-            (mats.av[mw] <= 1e-6)
-        w, mw = w[sel], mw[sel]
-        if len(w):
-            n = N[w] * np.where(dot(D[w], N[w]) < 0, 1.0, -1.0)[:, None]
-            lob = Lobes(mats.color[mw], mats.spec[mw], mats.au[mw], mats.av[mw], mats.trans[mw],
-                        mats.tspec[mw], mats.metal[mw], None, n, -D[w])
-            T[w] = lob.cts * _colours(mats, mw, D[w], n, P, t, surf, w)
-    f = np.flatnonzero(k == kinds.FUNC)
-    if len(f) and P is not None:
-        _func_pass(mats, m, f, D, N, P, t, surf, T)
+    for kind, fam in mats.families.items():
+        j = np.flatnonzero(k == kind)
+        if len(j) == 0:
+            continue
+
+        def colours(rows, n, j=j):
+            """Pattern colours at the shadow hits j[rows] (ones where the points are not
+            given)."""
+            if P is None:
+                return np.ones((len(rows), 3))
+            g = j[rows]
+            return material_colours(mats, m[g], P[g], D[g], n, t[g],
+                                    None if surf is None else surf[g])
+
+        tj = fam.shadow_pass(mats, m[j], D[j], N[j], None if P is None else P[j],
+                             None if t is None else t[j], colours)
+        if tj is not None:
+            T[j] = tj
     return T
-
-
-def _colours(mats, m, D, N, P, t, surf, rows):
-    """Pattern colours (len(rows), 3) of materials m at the shadow hits ``rows`` (ones when
-    the hit points are not given)."""
-    if P is None:
-        return np.ones((len(rows), 3))
-    return material_colours(mats, m, P[rows], D, N, t[rows], None if surf is None else
-                            surf[rows])
-
-
-def _func_pass(mats, m, f, D, N, P, t, surf, T):
-    """Function/data materials that let shadow rays through (their ``shadow_pass``)."""
-    fms = getattr(mats, "funcmats", {})
-    for mid in np.unique(m[f]):
-        fm = fms.get(int(mid))
-        j = f[m[f] == mid]
-        sp = getattr(fm, "shadow_pass", None)
-        n = np.where((dot(D[j], N[j]) < 0)[:, None], N[j], -N[j])
-        if sp is not None:
-            T[j] = sp(P[j], D[j], N[j], t[j])
-            if getattr(fm, "shadow_patterned", False):
-                T[j] *= _colours(mats, m[j], D[j], n, P, t, surf, j)
-        elif getattr(fm, "type", "") == "BRTDfunc":
-            T[j] = _brtd_pass(mats, int(mid), P[j], D[j], N[j], t[j], n,
-                              _colours(mats, m[j], D[j], n, P, t, surf, j))
-
-
-def _brtd_pass(mats, mid, P, D, N, t, n, col):
-    """BRTDfunc: its straight transmission expressions (rtrace lets shadow rays through with
-    them, daylum clips negative values to 0; transfunc and transdata block shadow rays in
-    rtrace, so they do here too); n the normal facing the ray, col the pattern colour."""
-    from daylum.materials.funcmat import FuncLobes
-
-    lob = FuncLobes(mats.funcmats, np.full(len(D), mid), P, D, N, n, col)
-    return np.maximum(lob.cts, 0.0)
 
 
 def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
@@ -172,14 +134,13 @@ def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
         c = pass_coefficients(mats, m, D[lh], h.N[hit], from_glow[lh], h.P[hit], h.t[hit],
                               h.surf[hit])
         d2 = D[lh]
-        die = np.flatnonzero(mats.kind[m] == kinds.DIELECTRIC)
-        if len(die):
-            md = m[die]
-            c[die], d2[die] = dielectric.shadow_step(
-                mats.color[md], mats.out_color[md], mats.index[md], mats.out_index[md],
-                D[lh[die]], h.N[hit][die], h.t[hit][die])
-            bent[lh[die]] = True
-            rem[lh[die]] = np.inf
+        for kind, fam in _refracting(mats):
+            die = np.flatnonzero(mats.kind[m] == kind)
+            if len(die):
+                c[die], d2[die] = fam.shadow_refract(mats, m[die], D[lh[die]], h.N[hit][die],
+                                                     h.t[hit][die])
+                bent[lh[die]] = True
+                rem[lh[die]] = np.inf
         T[lh] *= c
         go = np.any(c > 0, axis=1)
         nxt = lh[go]
@@ -196,6 +157,11 @@ def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
     if exits:
         return T, D, P2, N2, bent
     return T
+
+
+def _refracting(mats) -> list:
+    """(kind, family) of the families that refract shadow rays (dielectric, interface)."""
+    return [(k, f) for k, f in mats.families.items() if f.refracts]
 
 
 def _mist_stretch(mats, m, D, N, t, pend, lanes, T) -> None:

@@ -10,6 +10,10 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from daylum.core import rows
+from daylum.geometry.hits import offset_origins
+from daylum.lights.virtual_prism import path_tag
+
 
 @dataclass(eq=False)
 class PathState:
@@ -49,6 +53,19 @@ class PathState:
     def shallow(self) -> PathState:
         """A new state sharing this one's arrays (fields may then be replaced one by one)."""
         return PathState(**{f.name: getattr(self, f.name) for f in _FIELDS})
+
+    def record_bend(self, new: PathState, i: np.ndarray, refl: np.ndarray) -> None:
+        """Record, for the lanes i refracted by a dielectric (those where ``refl`` is False),
+        the direction that left their last scattering point (``d0``; ``p0`` marks that
+        point), so the emitters reached count with light sampling's density of it."""
+        if self.d0 is None:
+            for T in (self, new):
+                T.d0 = np.zeros_like(self.d)
+                T.p0 = np.full_like(self.prev, np.nan)
+        j = i[~refl]
+        j = j[~np.all(self.p0[j] == self.prev[j], axis=1)]
+        new.d0[j] = self.d[j]
+        new.p0[j] = self.prev[j]
 
     @staticmethod
     def concat(states: list[PathState]) -> PathState:
@@ -92,3 +109,49 @@ def camera_paths(org, dirs, keys) -> PathState:
         full=np.ones(n, bool), depth=np.zeros(n, int), seg=np.ones(n, int), key=keys,
         primary=np.ones(n, bool), beta0=np.ones(n), vm=np.full(n, -2),
         anti=np.full(n, -1), splits=np.zeros(n, int))
+
+
+@dataclass(eq=False)
+class Shading:
+    """One bounce's shading batch: what every family's shading step reads and writes.
+
+    S holds the lanes that hit a surface (H the hits, m their material ids); each family
+    writes its lanes i of ``new`` (the state of the next segment, sharing S's arrays until a
+    field is replaced), marks in ``keep`` those that go on, adds light to ``out`` (rows
+    S.lane) and may append split-off lanes to ``spawn``.
+    """
+
+    ctx: object
+    S: PathState
+    H: object
+    m: np.ndarray
+    new: PathState
+    keep: np.ndarray
+    out: np.ndarray
+    bounces: int
+    spawn: list
+
+    def add(self, lanes: np.ndarray, values: np.ndarray) -> None:
+        """Add light values (k, 3) to the output rows of the lanes (k,) of S."""
+        if self.S.splits is not None:  # split camera rays share their output row
+            np.add.at(self.out, self.S.lane[lanes], values)
+        else:  # a lane appears once among the live paths: += is np.add.at, without its cost
+            self.out[self.S.lane[lanes]] += values
+
+    def go_on(self, i: np.ndarray, d: np.ndarray, beta: np.ndarray, normal=None) -> None:
+        """The lanes i go on in directions d (k, 3) with throughputs beta (k, 3), leaving
+        their hit points on the side of d (offset along ``normal``, default the hit's)."""
+        H = self.H
+        self.new.beta[i] = beta
+        self.new.d[i] = d
+        self.new.o[i] = offset_origins(H.P[i], H.N[i] if normal is None else normal,
+                                       H.eps[i], d)
+        self.keep[i] = rows.any_pos(beta)
+
+    def virtual_tag(self, prev: np.ndarray, d: np.ndarray, key: np.ndarray) -> np.ndarray:
+        """The ``vm`` tag of paths redirected (by a prism, surface/redirection/side ``key``)
+        right after a diffuse event at prev towards d: the key, and the local source's
+        virtual source d points into (``daylum.lights.virtual_prism``)."""
+        if not getattr(self.ctx.lights, "virtual_local", None):
+            return key
+        return path_tag(self.ctx, prev, d, key)

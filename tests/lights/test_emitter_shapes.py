@@ -307,7 +307,9 @@ def test_lights_in_instances_equal_the_lamp_written_out_flat(tmp_path, radiance)
     li, ei = daylum_lux(pi, SENSORS, samples=256, direct_only=True)
     lf, ef = daylum_lux(pf, SENSORS, samples=256, direct_only=True)
     assert np.all(np.abs(li - lf) <= 4 * np.hypot(ei, ef) + 1e-3 * lf), (li, lf)
-    ref = rtrace_lux(radiance, pf, SENSORS, "-ab", "0")
+    # rtrace's area sources subdivided finely (its default -ds 0.2 reads 2.5 % low at the
+    # sensor facing the glow from 0.4 m)
+    ref = rtrace_lux(radiance, pf, SENSORS, "-ab", "0", "-ds", "0.01")
     assert np.all(np.abs(lf - ref) <= 0.03 * ref + 4 * ef + 1e-6), (lf, ref)
     assert np.all(li > 0)
 

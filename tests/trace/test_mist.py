@@ -181,7 +181,8 @@ def test_source_only_mist_inside_another_adds_its_sources(tmp_path, radiance):
     x0 where the ray enters the fog (or starts: a ray from the inner sphere's centre).
     rtrace -ab 0 agrees with the same integral without exp(-s (r - R)): its shadow rays
     from inside a mist are not attenuated (see test above). Without the inner sphere the fog
-    scatters nothing; a sensor outside the fog sees the lamp attenuated by the fog alone."""
+    scatters nothing; a sensor outside the fog that does not see the inner sphere sees the lamp attenuated by the
+    fog alone."""
     import daylum.scene
     import daylum.trace
 
@@ -218,8 +219,10 @@ fog sphere vol 0 0 4 0 0 3 5
     alone = daylum.trace.radiance(daylum.scene.load(write_scene(tmp_path, fog, "fog.rad")),
                                   org, dirs, samples=64, workers=1)
     assert np.all(alone.rgb == 0), alone.rgb
-    pts = [[0, 0, -2.5, 0, 0, 1], [1, 1, -2.2, 0, 0, 1]]  # below the fog sphere
+    # outside the fog, seeing the lamp but not the inner sphere (10 degrees below their
+    # horizon): the light of the cone's in-scattering does not reach them
+    pts = [[0, 6, 5, 0, -0.4, 0.9165], [6, 0, 5, -0.4, 0, 0.9165]]
     lux, _ = daylum_lux(p, pts, samples=16, target_error=0, direct_only=True)
     lux_fog, _ = daylum_lux(write_scene(tmp_path, fog, "fog.rad"), pts, samples=16,
                             target_error=0, direct_only=True)
-    assert np.allclose(lux, lux_fog, rtol=1e-9), (lux, lux_fog)
+    assert np.all(lux > 0) and np.allclose(lux, lux_fog, rtol=1e-9), (lux, lux_fog)
