@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from tests.stiff.closed_forms import LUX, polygon_factor, sphere_factor
+from tests.support.closed_forms import LUX, polygon_factor, sphere_factor
 
 
 def _irr(text, S, **kw):

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tests.stiff.closed_forms import LUX, sphere_factor
+from tests.support.closed_forms import LUX, sphere_factor
 
 LIGHT = "void light l 0 0 3 1000 1000 1000\nl sphere s 0 0 4 0 0 2 0.05\n"
 FLOOR = ("void plastic f 0 0 5 .5 .5 .5 0 0\n"

@@ -14,7 +14,7 @@ import warnings
 import numpy as np
 import pytest
 
-from tests.stiff.closed_forms import LUX, polygon_factor
+from tests.support.closed_forms import LUX, polygon_factor
 
 UP = [[0, 0, 0, 0, 0, 1]]
 PANEL = [(-0.5, 0.5, 2.5), (0.5, 0.5, 2.5), (0.5, -0.5, 2.5), (-0.5, -0.5, 2.5)]

@@ -1,6 +1,6 @@
 """Stiff interreflection: closed spheres of reflectance 0.95 and 0.99 lit from the centre.
 
-Closed form (integrating sphere, see closed_forms.furnace_lux): the wall radiance is
+Closed form (integrating sphere, tests.support.closed_forms.furnace_lux): the wall radiance is
 L_w = rho E_w / pi with E_w = pi L (r/R)^2 / (1 - rho (1 - (r/R)^2)), i.e. the geometric
 series of pi Le/(1 - rho); at rho 0.99 the interreflected light is 99 % of the total and
 paths average 100 bounces. Russian roulette must stay unbiased (no truncation) with a
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.stiff.closed_forms import furnace_lux
+from tests.support.closed_forms import furnace_lux
 
 L, r, R = 1.0e4, 0.02, 1.0
 SENSORS = np.array([[0.5, 0, 0, 1, 0, 0], [0, 0, -0.6, 0, 0, 1], [0, -0.9, 0, 0, -1, 0]], float)

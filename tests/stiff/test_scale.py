@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.stiff.closed_forms import LUX, PANEL, polygon_factor, room
+from tests.stiff.room import PANEL, room
+from tests.support.closed_forms import LUX, polygon_factor
 
 
 def _run(offset, scale, **kw):

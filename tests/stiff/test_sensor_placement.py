@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tests.stiff.closed_forms import LUX, sphere_factor
+from tests.support.closed_forms import LUX, sphere_factor
 
 SCENE = ("void light l 0 0 3 1000 1000 1000\nl sphere s 0 0 4 1 0 2 0.05\n"
          "void plastic f 0 0 5 .5 .5 .5 0 0\n"
