@@ -2,10 +2,11 @@
 """An independent radiosity solution of a closed box room lit by a rectangular ceiling panel.
 
 Used as the reference of the interreflection validation case (scenes/validation/
-17_radiosity_room, written by make_validation_cases.py). Nothing here is shared with the
-tracer: the room's six faces are cut into square patches of uniform radiosity; the form factor
-from patch i to patch j is the Gauss-Legendre average over patch i of the exact point-to-
-rectangle factor (Lambert's contour integral); (I - rho F) B = B_emit is solved directly.
+17_radiosity_room, built by benchmarks/validation_cases/case17_radiosity_room.py). Nothing
+here is shared with the tracer: the room's six faces are cut into square patches of uniform
+radiosity; the form factor from patch i to patch j is the Gauss-Legendre average over patch i
+of the exact point-to-rectangle factor (Lambert's contour integral, polygon_factor of
+tests/support/closed_forms.py); (I - rho F) B = B_emit is solved directly.
 A sensor's irradiance is then E = sum_j L_j * (exact clipped point-to-patch factor), with
 L_j = B_j / pi; the panel's own part is exact. ``python benchmarks/radiosity.py`` prints the
 sensors at two patch sizes, so the discretisation error of the reference can be seen.
@@ -13,7 +14,13 @@ sensors at two patch sizes, so the discretisation error of the reference can be 
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # repository root
+from tests.support.closed_forms import polygon_factor  # noqa: E402
 
 
 def box_patches(lo, hi, size, panel):
@@ -92,7 +99,7 @@ def solve(lo, hi, size, panel, L, rho_of_face, order=4):
     return B, (O, U, V, N, F, inp), FF
 
 
-def sensor_irradiance(p, n, B, patches, polygon_factor):
+def sensor_irradiance(p, n, B, patches):
     """E (W/m^2) at point p, normal n: sum over patches of L_j times the clipped exact factor."""
     O, U, V, _, _, _ = patches
     E = 0.0
@@ -111,18 +118,12 @@ ROOM = dict(lo=(0.0, 0.0, 0.0), hi=(4.0, 3.0, 2.5), panel=((1.5, 1.0), (2.5, 2.0
 
 
 def main():
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from make_validation_cases import polygon_factor
-
     pts = [((1.0, 1.0, 0.8), (0, 0, 1)), ((3.5, 2.5, 0.8), (0, 0, 1)),
            ((2.0, 1.5, 1.2), (1, 0, 0)), ((2.0, 1.5, 0.8), (0, 0, -1))]
     for size in (0.5, 0.25):
         B, patches, FF = solve(ROOM["lo"], ROOM["hi"], size, ROOM["panel"], ROOM["L"], ROOM["rho"])
         rows = FF.sum(axis=1)
-        vals = [sensor_irradiance(p, n, B, patches, polygon_factor) for p, n in pts]
+        vals = [sensor_irradiance(p, n, B, patches) for p, n in pts]
         print(f"patch {size} m: {len(B)} patches, row sums {rows.min():.4f}..{rows.max():.4f}, "
               "E = " + " ".join(f"{v:.4f}" for v in vals))
 
