@@ -1,9 +1,11 @@
 """The validation cases (scenes/validation, CIE 171-style) through daylum at default settings.
 
 Each case folder holds a scene, sensors and expected lux from a closed form or an exact
-quadrature (stated per sensor in expected.tsv, computed by benchmarks/make_validation_cases.py
-and verified with real rtrace, see case.toml). A sensor passes when
-|got - expected| <= max(rel_tol * |expected|, abs_tol_lux), as in the outside acceptance check.
+quadrature (stated per sensor in expected.tsv; one module per case in
+benchmarks/validation_cases/, maths in tests/support/closed_forms.py, written by
+benchmarks/make_validation_cases.py) and verified with real rtrace (see case.toml). A sensor
+passes when |got - expected| <= max(rel_tol * |expected|, abs_tol_lux), as in the outside
+acceptance check.
 """
 
 from __future__ import annotations
