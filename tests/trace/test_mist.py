@@ -181,8 +181,8 @@ def test_source_only_mist_inside_another_adds_its_sources(tmp_path, radiance):
     x0 where the ray enters the fog (or starts: a ray from the inner sphere's centre).
     rtrace -ab 0 agrees with the same integral without exp(-s (r - R)): its shadow rays
     from inside a mist are not attenuated (see test above). Without the inner sphere the fog
-    scatters nothing; a sensor outside the fog that does not see the inner sphere sees the lamp attenuated by the
-    fog alone."""
+    scatters nothing; a sensor outside the fog that does not see the inner sphere sees the
+    lamp attenuated by the fog alone."""
     import daylum.scene
     import daylum.trace
 
