@@ -7,7 +7,9 @@ The Python entry points mirror the command line::
     result = daylum.irradiance(scene, points)  # sensor grid (daylum.trace)
 """
 
-__version__ = "0.1.0"
+from daylum.core.version import __version__
+
+__all__ = ["__version__", "irradiance", "load"]
 
 
 def load(*paths, **options):

@@ -22,7 +22,7 @@ def _parser(argv: list[str]) -> argparse.ArgumentParser:
         description="Daylighting and illuminance analysis on Radiance scene files.",
         epilog="Run 'daylum COMMAND --help' for the options of one command.",
     )
-    from daylum import __version__
+    from daylum.core.version import __version__
 
     top.add_argument("--version", action="version", version=f"daylum {__version__}")
     sub = top.add_subparsers(dest="command", metavar="COMMAND")

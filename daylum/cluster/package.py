@@ -67,9 +67,7 @@ class ScenePackage:
 def source_hash() -> str:
     """sha256 (first 16 hex) of the daylum sources and library files that compute numbers
     (all but the driver-side commands, outputs, falsecolour and reports), as installed."""
-    import daylum
-
-    root = Path(daylum.__file__).parent
+    root = Path(__file__).resolve().parents[1]  # the installed daylum package
     h = hashlib.sha256()
     for p in sorted(root.rglob("*")):
         rel = p.relative_to(root)
@@ -86,7 +84,7 @@ def software() -> dict:
     """What decides the numbers: Python, numpy, embreex, daylum version and its sources."""
     import numpy
 
-    import daylum
+    from daylum.core.version import __version__
 
     try:
         import embreex
@@ -95,7 +93,7 @@ def software() -> dict:
     except ImportError:  # pragma: no cover - embreex is a dependency
         emb = None
     return {"python": platform.python_version(), "numpy": numpy.__version__,
-            "embreex": emb, "daylum": daylum.__version__, "daylum sources": source_hash(),
+            "embreex": emb, "daylum": __version__, "daylum sources": source_hash(),
             "machine": platform.machine()}
 
 

@@ -113,7 +113,7 @@ def read_picture(path: str | os.PathLike) -> Picture:
 
 
 def _default_software() -> str:
-    from daylum import __version__
+    from daylum.core.version import __version__
 
     return f"daylum {__version__}"
 

@@ -238,7 +238,7 @@ def run(args) -> int:
             _pictures(rep, res, args.scene)
         reports.append(rep)
     overall = [v.verdict for r in reports for v in r.verdicts if v.target.level is not None]
-    from daylum import __version__
+    from daylum.core.version import __version__
 
     command = "daylum report " + " ".join(shlex.quote(a) for a in sys.argv[2:]) \
         if len(sys.argv) > 1 and sys.argv[1] == "report" else "daylum report"

@@ -210,7 +210,7 @@ def draw_picture(rep: GridReport, grid: GridValues, targets: list[Target],
 def report_context(reports: list[GridReport], criteria: Criteria, targets: list[Target],
                    *, title: str, command: str) -> dict:
     """Everything the template and the JSON need."""
-    from daylum import __version__
+    from daylum.core.version import __version__
 
     overall = [v.verdict for r in reports for v in r.verdicts]
     known = all(r.summary["area_m2"] is not None for r in reports)
