@@ -137,3 +137,11 @@ def r2(seq: np.ndarray, skey: np.ndarray, dim: Dim, index: int = 0,
     u1 = np.mod(a + s / _R2, 1.0)
     u2 = np.mod(b + s / (_R2 * _R2), 1.0)
     return u1, u2
+
+
+def pair(keys, lanes, dim: Dim, index: int, qmc, comp: int = 0):
+    """Components comp, comp + 1 of decision (dim, index) for the lanes: low-discrepancy when
+    qmc is given."""
+    if qmc is None:
+        return uniform(keys[lanes], dim, index, comp), uniform(keys[lanes], dim, index, comp + 1)
+    return r2(qmc[0][lanes], qmc[1][lanes], dim, index, comp)

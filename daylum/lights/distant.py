@@ -13,6 +13,7 @@ from daylum.core import rows
 from daylum.core.sampling import pick_rescaled
 from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.errors import SceneError
+from daylum.lights.spherical import sample_triangle, solid_angle
 from daylum.materials import kinds
 
 
@@ -164,7 +165,6 @@ class Portals:
         self.solid = len(tris) <= self.MAX_SOLID
 
     def _omegas(self, x):
-        from daylum.lights.spherical import solid_angle
 
         runs = _runs(x)
         if runs is not None:  # a sensor's paths share one point: once per run of equal rows
@@ -179,7 +179,6 @@ class Portals:
         (ua, ub) stays well spread over the portals.
         """
         if self.solid:
-            from daylum.lights.spherical import sample_triangle
 
             om = self._omegas(x)
             tot = np.maximum(om.sum(axis=1), 1e-300)
@@ -232,7 +231,6 @@ class Portals:
         return self._corners_of(x, n)
 
     def _corners_of(self, x, n):
-        from daylum.lights.spherical import solid_angle
 
         t = self._fine()[0]
         v = t[None, :, :, :] - x[:, None, None, :]  # (m, K, 3 vertices, 3)
@@ -250,7 +248,6 @@ class Portals:
         """Directions (m, 3) from points x with normals n towards the portals with density
         about proportional to |cos| at x (projected solid angle): a bilinear fit of the
         cosine over the square of Arvo's uniform spherical-triangle map, per triangle."""
-        from daylum.lights.spherical import sample_triangle
 
         t = self._fine()[0]
         sq, _, pk = self._corners(x, n)

@@ -14,8 +14,12 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.core import rows
-from daylum.core.sampling import dot, pick_rescaled, uniform_cone
+from daylum.core.sampling import dot, frame, pick_rescaled, uniform_cone
+from daylum.geometry.triangles import TriangleSet
+from daylum.lights.quadric import Bubble, ConeFamily
+from daylum.lights.spherical import sample_triangle, solid_angle
 from daylum.materials import kinds
+from daylum.materials.resolve import chain_colour
 
 SAMPLEABLE = ("polygon", "mesh", "sphere", "bubble", "ring", "cone", "cup", "cylinder", "tube")
 #: the cone family and its front side (+1 outward, -1 inward)
@@ -52,12 +56,10 @@ class LocalSource:
             # a mesh that is not flat may hide parts of itself (one surface for shadow rays)
             self.curved = self.kind == "mesh" and float(np.ptp(self.tri_n, axis=0).max()) > 1e-9
         elif self.kind in CONE_SIGN:
-            from daylum.lights.quadric import ConeFamily
 
             self.quad = ConeFamily(shape.p0, shape.p1, shape.r0, shape.r1, CONE_SIGN[self.kind],
                                    self.area)
         elif self.kind == "bubble":
-            from daylum.lights.quadric import Bubble
 
             spot = mats is not None and mats.kind[mat] == kinds.SPOT
             self.quad = Bubble(shape.centre, shape.radius, -self.aim if spot else None,
@@ -123,7 +125,6 @@ class LocalSource:
         """Solid angles (n, m) of the front-facing triangles seen from x, or None."""
         if len(self.tris) > SOLID_MAX_TRIS:
             return None
-        from daylum.lights.spherical import solid_angle
 
         om = np.zeros((len(x), len(self.tris)))
         # only points that may see the polygon under more than SOLID_MIN get the exact value
@@ -140,7 +141,6 @@ class LocalSource:
         return om
 
     def _sample_solid(self, x, om, tot, u1, u2, u3):
-        from daylum.lights.spherical import sample_triangle
 
         n = len(x)
         # u1 picks the triangle and is rescaled within its share (keeps (u1, u2) well spread)
@@ -173,7 +173,6 @@ class LocalSource:
         elif self.kind == "ring":
             r = np.sqrt(self.r0**2 + u1 * (self.r1**2 - self.r0**2))
             phi = 2 * np.pi * u2
-            from daylum.core.sampling import frame
 
             nn = np.broadcast_to(self.n, (n, 3))
             ta, sa = frame(np.ascontiguousarray(nn))
@@ -192,7 +191,6 @@ class LocalSource:
     def _hidden(self, x, wi, d, y) -> np.ndarray:
         """True (n,) where another part of this (curved) mesh lies between x and y."""
         if self._tset is None:
-            from daylum.geometry.triangles import TriangleSet
 
             self._tset = TriangleSet(self.tris, np.zeros(len(self.tris), np.int32),
                                      normals=self.tri_n)
@@ -236,3 +234,39 @@ class LocalSource:
                 return np.where(tot > SOLID_MIN, 1.0 / np.maximum(tot, 1e-300), area_pdf)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(cosl > 1e-9, dist * dist / (self.area * cosl), 0.0)
+
+
+#: a spotlight's direction-vector length is the distance of its focal point behind the surface
+SPOT_FOCAL = True
+
+
+def local_emission(mats, src, wi, dist, y, ny):
+    """Radiance (k, 3) leaving source ``src`` at points y towards -wi (0 off the front/cone)."""
+    m = src.mat
+    k = mats.kind[m]
+    Le = np.broadcast_to(mats.color[m], (len(wi), 3)).copy()
+    chain = mats.chains[m]
+    front = dot(wi, ny) < 0
+    f = np.flatnonzero(front)
+    if chain and len(f):  # in the instance's coordinates for an instanced emitter
+        # only where light leaves: seen edge-on or from behind a source gives none, and its
+        # pattern is not evaluated there (source.cal's flatcorr divides by Rdot = 0)
+        Le[f] *= chain_colour(mats, chain, np.full(len(f), src.surf), y[f], wi[f], ny[f],
+                              dist[f])
+    ok = front
+    # the axis and radius of this source in world coordinates (an instanced copy's own)
+    if k == kinds.SPOT:
+        ok = ok & (-(wi @ src.aim) >= mats.spot_cos[m])
+    if k == kinds.GLOW:
+        ok = ok & (dist <= src.maxrad)
+    return np.where(ok[:, None], Le, 0.0)
+
+
+def spot_factor(mats, m, dist, flen=None):
+    """Radiance's focal-distance rule: solid angle computed from d + flen instead of d.
+
+    flen : the focal distance in world units (an instanced copy's); default the material's."""
+    if not SPOT_FOCAL or mats.kind[m] != kinds.SPOT:
+        return 1.0
+    f = mats.spot_flen[m] if flen is None else flen
+    return (dist / (dist + f)) ** 2

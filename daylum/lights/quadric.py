@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.core.sampling import dot, frame, uniform_cone
+from daylum.geometry.quadrics import ConeTable
 
 #: a hit on the source's own surface nearer than (1 - SELF_TOL) of the sampled distance hides
 #: the sampled point (inward cones and cylinders seen from outside their volume)
@@ -99,7 +100,6 @@ class ConeFamily:
     def _hidden(self, x, wi, d) -> np.ndarray:
         """True (n,) where the surface itself lies between x and the sampled point."""
         if self._table is None:
-            from daylum.geometry.quadrics import ConeTable
 
             self._table = ConeTable(self.p0[None], self.p1[None], [self.r0], [self.r1],
                                     [self.sign], [0])

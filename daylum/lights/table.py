@@ -7,6 +7,7 @@ import numpy as np
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.lights.distant import DistantSet, Portals, SkyMap
 from daylum.lights.local import SAMPLEABLE, LocalSource
+from daylum.lights.virtual import find_virtual_locals, find_virtual_suns
 from daylum.materials import kinds
 
 #: with more local sources than this, one is chosen by power alone (not by distance)
@@ -135,7 +136,6 @@ def build_lights(scene, geom, mats) -> LightTable:
                     tris.append(np.asarray(gs.triangles, float))
             if tris:
                 portals = Portals(np.concatenate(tris))
-    from daylum.lights.virtual import find_virtual_suns
 
     virtual = find_virtual_suns(geom, mats, distant)
     diffusers = None
@@ -146,7 +146,6 @@ def build_lights(scene, geom, mats) -> LightTable:
             diffusers = Portals(np.concatenate(tris))
     table = LightTable(mats, local, len(geom.surfaces), distant, sky, portals, virtual,
                        diffusers)
-    from daylum.lights.virtual import find_virtual_locals
 
     #: local sources seen in planar mirrors (daylum.trace.virtual_local)
     table.virtual_local = find_virtual_locals(geom, mats, local)

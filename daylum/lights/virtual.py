@@ -32,6 +32,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.sampling import frame as basis
+from daylum.lights.planar import centre as _centre
+from daylum.lights.planar import side_key
+from daylum.lights.virtual_prism import prism_locals
 from daylum.materials import kinds
 
 
@@ -84,25 +88,6 @@ class VirtualSun:
         return d, np.repeat(coef[:, None], 3, axis=1)
 
 
-def side_key(surf: int, k: int, nsurf: int, side: float) -> int:
-    """Path-state tag (``vm``) of redirection k of prism surface ``surf`` for points on the
-    given side (+1: the side its normal points to) of its plane.
-
-    The prism shader (``daylum.materials.prism``) tags a path with the key of the side its
-    last diffuse point lies on; a virtual source usable on that side has that key."""
-    return int(surf + k * nsurf + (2 * nsurf if side > 0 else 0))
-
-
-def _centre(gs) -> np.ndarray:
-    """A point of the surface's plane: area-weighted centroid (polygon) or centre (ring)."""
-    if gs.kind == "ring":
-        return np.asarray(gs.centre, float)
-    tri = np.asarray(gs.triangles, float)
-    a = np.asarray(gs.tri_areas, float)
-    c = tri.mean(axis=1)
-    return (c * a[:, None]).sum(axis=0) / a.sum() if a.sum() > 0 else c[0]
-
-
 def _frame(mats, surf):
     si = getattr(mats, "surf_inst", None)
     if si is None or si[surf] < 0:
@@ -139,7 +124,6 @@ def _image_spread(prism, k, cen, d, n, e, frame, cosh) -> float:
     redirection k (at the centre cen): a redirection that spreads directions apart (solid
     angle grows) makes the image larger than the sun's disc, and light sampling must cover
     all of it (sampled directions outside the image find no sun and add nothing)."""
-    from daylum.core.sampling import frame as basis
 
     a = float(np.arccos(np.clip(cosh, -1.0, 1.0)))
     t, b = basis(d[None])
@@ -272,7 +256,6 @@ def find_virtual_locals(geom, mats, local) -> list:
             if mats.kind[src.mat] not in _LOCAL_KINDS or src.surf == gs.index:
                 continue
             if kind == kinds.PRISM:
-                from daylum.lights.virtual_prism import prism_locals
 
                 through += prism_locals(gs, int(m), prisms[int(m)], i, src, nsurf, frame)
                 continue

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.lights.virtual import _centre, side_key
+from daylum.lights.planar import centre as _centre
+from daylum.lights.planar import side_key
 
 
 def cover_base(nsurf: int) -> int:

@@ -21,6 +21,7 @@ import numpy as np
 from daylum.core.sampling import dot, frame, normalize
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
 from daylum.modifiers.base import fail
+from daylum.modifiers.orient import Orientation
 
 
 def _f5(x):
@@ -33,7 +34,6 @@ class AshikMaterial:
     type = "ashik2"
 
     def __init__(self, mod):
-        from daylum.modifiers.orient import Orientation
 
         p = mod.prim
         if len(p.rargs) != 8:

@@ -18,6 +18,7 @@ import importlib
 
 import numpy as np
 
+from daylum.errors import SceneError
 from daylum.materials import kinds
 
 #: how the tracer treats a hit: emit light (and stop), pass straight on, scatter by lobes
@@ -89,7 +90,6 @@ def family_of(mod) -> Family:
     spec = mod.spec
     path = spec.family
     if not path:
-        from daylum.errors import SceneError
 
         p = mod.prim
         raise SceneError(f"'{p.id}' of type {p.type} is not a material daylum can trace",

@@ -30,9 +30,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.sampling import dot, normalize
+from daylum.core.sampling import dot, frame, normalize
 from daylum.core.units import RGB_Y_WEIGHTS
-from daylum.modifiers.base import cal_program, fail, file_arg, rargs, ray_env, to_local, transform
+from daylum.materials.klems_peak import OFFSETS, in_peak, through
+from daylum.materials.klems_sampling import PatchTable
+from daylum.modifiers.base import (
+    cal_program,
+    fail,
+    file_arg,
+    rargs,
+    ray_env,
+    to_local,
+    transform,
+    vector_to_world,
+)
 from daylum.modifiers.data import guarded
 
 LIGHT_FLIP = 1.0    # azimuth sign of the light direction's patch
@@ -177,7 +188,6 @@ class KlemsMaterial:
 
     def frame(self, P, D, Ng, T):
         """Local axes x, y, z (k, 3) with z = Ng and y along the up vector."""
-        from daylum.modifiers.base import vector_to_world
 
         loc = to_local(ray_env(P, D, Ng, T), self.xf)
         k = len(D)
@@ -191,7 +201,6 @@ class KlemsMaterial:
     def patches(self):
         """Patch-importance sampling table (``klems_sampling.PatchTable``), built once."""
         if getattr(self, "_patches", None) is None:
-            from daylum.materials.klems_sampling import PatchTable
 
             self._patches = PatchTable(self)
         return self._patches
@@ -217,7 +226,6 @@ class KlemsMaterial:
         if not self.absdf:
             th = self.thickness(P, D, N, t)
             return np.repeat((th != 0).astype(float)[:, None], 3, axis=1)
-        from daylum.materials.klems_peak import through
 
         x, y, z = self.frame(P, D, N, t)
         c, _, _ = through(self, self.local(-D, x, y, z))
@@ -278,7 +286,6 @@ class KlemsLobes:
     and the scattered part is sampled cosine-weighted only."""
 
     def __init__(self, fms, mm, P, D, Ng, n, col, T):
-        from daylum.materials.klems_peak import OFFSETS, through
 
         k = len(D)
         self.n = n
@@ -332,7 +339,6 @@ class KlemsLobes:
         return np.column_stack([dot(v, self.x[L]), dot(v, self.y[L]), dot(v, self.z[L])])
 
     def eval(self, wi, sel=None):
-        from daylum.materials.klems_peak import in_peak
 
         L = np.arange(len(self.n)) if sel is None else np.asarray(sel)
         cosi = dot(self.n[L], wi)
@@ -368,7 +374,6 @@ class KlemsLobes:
         return fc, pdf
 
     def sample(self, u0, u1, u2):
-        from daylum.core.sampling import frame
 
         t, s = frame(self.n)
         r = np.sqrt(u1)

@@ -23,7 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.core.sampling import dot
 from daylum.errors import SceneError
+from daylum.geometry.hits import continue_origins
 from daylum.materials import kinds
 from daylum.materials.families import Passing
 
@@ -71,6 +73,56 @@ def phase(g: float, cos: np.ndarray) -> np.ndarray:
     light's direction of travel before and after)."""
     d = 1.0 + g * g - 2.0 * g * cos
     return (1.0 - g * g) / (4.0 * np.pi * d * np.sqrt(d))
+
+
+#: surfaces a probe passes on its way to the next mist surface
+MAX_PROBE = 48
+
+
+def extinction_mists(mats) -> np.ndarray:
+    """(materials,) bool: mist materials that are a medium of their own (not source-only)."""
+    cache = mats.__dict__.get("_ext_mists")
+    if cache is None:
+        cache = np.zeros(len(mats.kind), bool)
+        for mid, mist in mats.mists.items():
+            cache[mid] = not mist.source_only
+        mats.__dict__["_ext_mists"] = cache
+    return cache
+
+
+def source_bits(mats) -> dict:
+    """{mist material id: bit} of the source-only mists (at most 62)."""
+    cache = mats.__dict__.get("_src_bits")
+    if cache is None:
+        ids = sorted(mid for mid, mist in mats.mists.items() if mist.source_only)
+        cache = {mid: k for k, mid in enumerate(ids[:62])}
+        mats.__dict__["_src_bits"] = cache
+    return cache
+
+
+def next_crossing(geom, mats, org, D):
+    """The first mist surface along straight lines org, D (n, 3), through everything else
+    (source-only mists included): (mist material id (n,) or -1, leaving (n,) bool: met from
+    its back)."""
+    n = len(org)
+    mid = np.full(n, -1)
+    leaving = np.zeros(n, bool)
+    live = np.arange(n)
+    o = np.array(org, float)
+    for _ in range(MAX_PROBE):
+        if len(live) == 0:
+            break
+        h = geom.intersect(o[live], D[live])
+        m = np.where(h.hit, mats.surf_mat[np.maximum(h.surf, 0)], 0)
+        is_mist = h.hit & extinction_mists(mats)[m]
+        li = live[is_mist]
+        mid[li] = m[is_mist]
+        leaving[li] = dot(D[li], h.N[is_mist]) > 0
+        on = h.hit & ~is_mist
+        lo = live[on]
+        o[lo], _ = continue_origins(h.P[on], h.N[on], h.eps[on], D[lo])
+        live = lo
+    return mid, leaving
 
 
 class _Mist(Passing):

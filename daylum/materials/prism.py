@@ -26,6 +26,18 @@ from daylum.errors import CalError, SceneError
 from daylum.geometry.hits import offset_origins
 from daylum.materials import kinds
 from daylum.materials.families import SPECULAR, Family
+from daylum.modifiers.base import (
+    cal_program,
+    file_arg,
+    rargs,
+    ray_env,
+    to_local,
+    transform,
+    vector_to_world,
+)
+from daylum.modifiers.data import guarded
+from daylum.modifiers.frames import to_local as inst_local
+from daylum.modifiers.frames import to_world as inst_world
 
 #: Radiance's FTINY: coefficients at or below it redirect nothing
 FTINY = 1e-6
@@ -35,7 +47,6 @@ class PrismMaterial:
     """One prism1/prism2/direct1 material, compiled (``nredirect`` = 1 or 2)."""
 
     def __init__(self, mod):
-        from daylum.modifiers.base import cal_program, file_arg, rargs, transform
 
         p = mod.prim
         self.mod = mod
@@ -64,10 +75,6 @@ class PrismMaterial:
         distances; target (n, 3) unit world directions to the light source a shadow ray aims
         at (None: ordinary rays, DxA = 0); frame : (M, M^-1, scale) of an instance or None.
         """
-        from daylum.modifiers.base import ray_env, to_local, vector_to_world
-        from daylum.modifiers.data import guarded
-        from daylum.modifiers.frames import to_local as inst_local
-        from daylum.modifiers.frames import to_world as inst_world
 
         n = len(D)
         tg = np.zeros((n, 3)) if target is None else np.asarray(target, float)
@@ -105,7 +112,7 @@ class _Prism(Family):
     carries the sum of the coefficients as its weight (unbiased, the same mean). Ordinary rays
     see DxA = DyA = DzA = 0 (``daylum.materials.prism``). The event is specular: right after a
     diffuse or glossy event the path remembers the surface, redirection and the side of the
-    plane the diffuse point lies on (state ``vm``, ``daylum.lights.virtual.side_key``), so that
+    plane the diffuse point lies on (state ``vm``, ``daylum.lights.planar.side_key``), so that
     the sun reached through it, already counted by a virtual sun usable on that side
     (``daylum.lights.virtual``), is not counted again; and likewise a local source when the
     arriving direction points into its virtual source (``daylum.lights.virtual_prism``).

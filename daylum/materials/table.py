@@ -12,7 +12,9 @@ import numpy as np
 
 from daylum.materials import kinds
 from daylum.materials.families import VOID, Family, family_of
+from daylum.modifiers.frames import instance_frames  # patterns run in instance frames
 from daylum.modifiers.patterns import PatternChain, compile_between, compile_chain
+from daylum.scene.model import material_of
 
 
 @dataclass
@@ -70,7 +72,6 @@ class _Builder:
         key = id(mod)
         if key in self.ids:
             return self.ids[key]
-        from daylum.scene.model import material_of
 
         mat = material_of(mod)
         if mat is not mod:  # patterns/textures before the material (or no material at all)
@@ -170,7 +171,6 @@ def compile_materials(geom, scene=None) -> MaterialTable:
     With ``scene`` the distant ``source`` surfaces (not geometry) are compiled too (one with
     no material in its chain is black: left out).
     """
-    from daylum.scene.model import material_of
 
     b = _Builder()
     surf_mat = np.array([b.add(gs.material) for gs in geom.surfaces], dtype=np.int64)
@@ -182,7 +182,6 @@ def compile_materials(geom, scene=None) -> MaterialTable:
         for t in r.get("anti", []) or []:
             b.add(t)
     tab = b.table(surf_mat)
-    from daylum.modifiers.frames import instance_frames  # patterns run in instance frames
 
     tab.surf_inst, tab.inst_frames = instance_frames(geom)
     tab.distant_surfaces = distant

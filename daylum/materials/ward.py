@@ -21,6 +21,7 @@ from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.errors import SceneError
 from daylum.materials import kinds
 from daylum.materials.families import LOBES, Family
+from daylum.modifiers.orient import Orientation, needs_orientation, orient_dirs
 
 TINY = 1e-6
 FRESNEL_OFFSET = 0.00287989916
@@ -46,7 +47,6 @@ def compile_params(mod) -> dict:
         if len(p.sargs) < 4:
             raise SceneError(f"{t} '{p.id}' needs 4 string arguments (ux uy uz funcfile)",
                              p.file, p.line)
-        from daylum.modifiers.orient import Orientation, needs_orientation
 
         if needs_orientation(mod):   # expressions or a transform: evaluated per hit
             out["orient"] = Orientation(mod)
@@ -264,7 +264,6 @@ class _Ward(Family):
     def lobes(self, mats, mm, i, H, D, n, col):
         udir = mats.udir[mm] if np.any(mats.udir[mm] != 0) else None
         if mats.orients and any(int(x) in mats.orients for x in np.unique(mm)):
-            from daylum.modifiers.orient import orient_dirs
 
             udir = orient_dirs(mats, mm, i, H, D, n, udir)
         return Lobes(col, mats.spec[mm], mats.au[mm], mats.av[mm], mats.trans[mm],

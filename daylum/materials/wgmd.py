@@ -35,8 +35,21 @@ import numpy as np
 
 from daylum.core.sampling import dot, frame, normalize
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
-from daylum.modifiers.base import cal_program, fail, file_arg, rargs, ray_env, to_local, transform
+from daylum.materials.resolve import _evaluate
+from daylum.modifiers import compile_list, frames
+from daylum.modifiers.base import (
+    cal_program,
+    fail,
+    file_arg,
+    rargs,
+    ray_env,
+    to_local,
+    transform,
+    vector_to_world,
+)
 from daylum.modifiers.data import guarded
+from daylum.modifiers.patterns import PatternChain
+from daylum.modifiers.texture import perturbed_normal
 
 FTINY = 1e-6
 FRESNEL_THRESHOLD = 0.017999
@@ -53,8 +66,6 @@ class WGMDMaterial:
     type = "WGMDfunc"
 
     def __init__(self, mod):
-        from daylum.modifiers import compile_list
-        from daylum.modifiers.patterns import PatternChain
 
         p = mod.prim
         if len(p.sargs) < 13 or len(p.rargs) < 9:
@@ -113,8 +124,6 @@ def _component(mats, chain, surf, P, D, Ng, n0, T, memo):
 
     As in Radiance (WGMDfunc does not turn the surface), the modifiers see the unturned
     normal (Nx.., Rdot < 0 from behind); their perturbation is then turned with it."""
-    from daylum.materials.resolve import _evaluate
-    from daylum.modifiers.texture import perturbed_normal
 
     k = len(D)
     if chain is None:
@@ -138,8 +147,6 @@ def _expressions(mats, fm, evals, surf, P, D, Ng, pn, T, vector=False):
     """Values (each (k,)) of expressions at the hits, in the material's coordinates inside
     the instance frame of instanced surfaces (as Radiance's object transform); with
     ``vector`` the three values as a world direction (k, 3)."""
-    from daylum.modifiers import frames
-    from daylum.modifiers.base import vector_to_world
 
     k = len(D)
     groups = frames.split(mats, surf) if surf is not None and mats is not None else []

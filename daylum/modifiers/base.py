@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.errors import SceneError
+from daylum.cal import load
+from daylum.errors import CalError, SceneError
+from daylum.rad.transform import Transform
 
 
 def fail(mod, message: str) -> SceneError:
@@ -32,8 +34,6 @@ def file_arg(mod, k: int):
 
 def cal_program(mod, path):
     """The compiled function file ``path`` ("." = global library) for ``mod``."""
-    from daylum.cal import load
-    from daylum.errors import CalError
 
     try:
         return load(str(path), relative_to=mod.prim.file if mod.prim.file[:1] != "<" else None)
@@ -43,7 +43,6 @@ def cal_program(mod, path):
 
 def transform(mod, start: int):
     """Transform of the xform words ``sargs[start:]`` (None when there are none)."""
-    from daylum.rad.transform import Transform
 
     words = list(mod.prim.sargs[start:])
     if not words:

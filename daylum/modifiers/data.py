@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.cal.data import load_data
+from daylum.errors import CalError, DataError
 from daylum.modifiers.base import arity, data_program, fail, file_arg, rargs, to_local, transform
 
 
 def load_grid(mod, path):
-    from daylum.cal.data import load_data
-    from daylum.errors import DataError
 
     try:
         return load_data(path)
@@ -29,7 +29,6 @@ def load_grid(mod, path):
 
 def guarded(mod, fn, *args):
     """Call an evaluator; a CalError (NaN, missing variable) names the modifier too."""
-    from daylum.errors import CalError
 
     try:
         return fn(*args)

@@ -23,6 +23,8 @@ from daylum.modifiers.base import (
     transform,
 )
 from daylum.modifiers.data import guarded, load_grid
+from daylum.modifiers.picture import picture_grids
+from daylum.modifiers.text import TextLayout
 
 
 class MixCoefficient:
@@ -50,7 +52,6 @@ class MixCoefficient:
             self.coords = [self.prog.evaluator(x) for x in p.sargs[5:5 + nd]]
             self.xf = transform(mod, 5 + nd)
         elif t == "mixpict":
-            from daylum.modifiers.picture import picture_grids
 
             if len(p.sargs) < 7:
                 raise fail(mod, "needs 7 or more string arguments")
@@ -60,7 +61,6 @@ class MixCoefficient:
             self.uv = [self.prog.evaluator(x) for x in p.sargs[5:7]]
             self.xf = transform(mod, 7)
         elif t == "mixtext":
-            from daylum.modifiers.text import TextLayout
 
             self.text = TextLayout(mod, first=2, nfix=9)
             self.xf = None

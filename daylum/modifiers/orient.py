@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.modifiers.base import cal_program, rargs, ray_env, to_local, transform
+from daylum.modifiers.base import cal_program, rargs, ray_env, to_local, transform, vector_to_world
 from daylum.modifiers.data import guarded
 
 
@@ -28,7 +28,6 @@ class Orientation:
 
     def directions(self, P, D, N, T) -> np.ndarray:
         """u directions (k, 3), world coordinates, at hits P with rays D and normals N."""
-        from daylum.modifiers.base import vector_to_world
 
         loc = to_local(ray_env(P, D, N, T), self.xf)
         k = len(D)

@@ -11,17 +11,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.cal import load as cal_load
 from daylum.errors import SceneError
 from daylum.modifiers import compile_modifier
-from daylum.modifiers.base import to_local
+from daylum.modifiers.base import ray_env, to_local
+from daylum.rad.transform import Transform
 
 
 class FuncPattern:
     """One brightfunc or colorfunc primitive, compiled."""
 
     def __init__(self, mod):
-        from daylum.cal import load as cal_load
-        from daylum.rad.transform import Transform
 
         p = mod.prim
         nexpr = 1 if p.type == "brightfunc" else 3
@@ -67,7 +67,6 @@ class PatternChain:
 
         Modifiers apply in chain order (the material's modifier first, then outward); the
         textures' perturbation is added up (see daylum.modifiers)."""
-        from daylum.modifiers.base import ray_env
 
         n = len(D)
         env = ray_env(P, D, N, T)

@@ -11,17 +11,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.cal.data import DataGrid
+from daylum.errors import DataError
 from daylum.modifiers.base import arity, cal_program, fail, file_arg, rargs, to_local, transform
 from daylum.modifiers.data import guarded
+from daylum.picture import read_picture
 
 _GRIDS: dict[str, list] = {}
 
 
 def picture_grids(mod, path) -> list:
     """Three DataGrids (r, g, b) over (v, u) for the picture at ``path`` (cached)."""
-    from daylum.cal.data import DataGrid
-    from daylum.errors import DataError
-    from daylum.picture import read_picture
 
     key = str(path)
     if key in _GRIDS:

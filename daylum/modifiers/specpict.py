@@ -28,9 +28,12 @@ from functools import lru_cache
 
 import numpy as np
 
+from daylum.cal.data import DataGrid
 from daylum.errors import DataError
 from daylum.modifiers.base import cal_program, fail, file_arg, rargs, to_local, transform
 from daylum.modifiers.data import guarded
+from daylum.picture import parse_resolution, xyz_to_rgb_matrix
+from daylum.picture.picture import picture_bytes
 
 FORMAT = "Radiance_spectra"
 
@@ -62,7 +65,6 @@ class SpectralPicture:
 
 def decode_spectral_picture(data: bytes, file: str = "<picture>") -> SpectralPicture:
     """Decode the bytes of a hyperspectral picture (flat scanlines, any orientation)."""
-    from daylum.picture import parse_resolution
 
     if not data.startswith(b"#?"):
         raise DataError("not a Radiance picture (no '#?RADIANCE' line)", file, 1)
@@ -122,7 +124,6 @@ def decode_spectral_picture(data: bytes, file: str = "<picture>") -> SpectralPic
 
 def read_spectral_picture(path: str | os.PathLike) -> SpectralPicture:
     """Read a hyperspectral picture (see the module docstring)."""
-    from daylum.picture.picture import picture_bytes
 
     return decode_spectral_picture(picture_bytes(path), os.fspath(path))
 
@@ -155,7 +156,6 @@ def band_weights(l0: float, l3: float, n: int) -> np.ndarray:
     RGB with the equal-energy white."""
     import colour
 
-    from daylum.picture import xyz_to_rgb_matrix
 
     cmfs = colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"]
     lam = np.arange(360.0, 830.05, 0.1)
@@ -174,7 +174,6 @@ _PICTS: dict[str, tuple] = {}
 
 def _picture(mod, path):
     """(SpectralPicture, DataGrid over (v, u) for the interpolation weights), cached."""
-    from daylum.cal.data import DataGrid
 
     key = str(path)
     if key not in _PICTS:

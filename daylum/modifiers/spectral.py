@@ -23,6 +23,7 @@ import numpy as np
 
 from daylum.modifiers.base import cal_program, fail, file_arg, rargs, to_local, transform
 from daylum.modifiers.data import guarded, load_grid
+from daylum.modifiers.specpict import SpecPictPattern
 from daylum.textfile import read_text
 
 STEP = 5.0  # nm between the wavelengths a function is evaluated at
@@ -166,7 +167,6 @@ def compile_spectral(mod):
     if t == "specdata":
         return DataSpectrum(mod)
     if t == "specpict":
-        from daylum.modifiers.specpict import SpecPictPattern
 
         return SpecPictPattern(mod)
     raise fail(mod, "is not a spectral pattern")

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.cal.font import load_font
 from daylum.modifiers.base import fail, file_arg
 
 
@@ -170,7 +171,6 @@ class TextLayout:
     """
 
     def __init__(self, mod, first: int, nfix: int):
-        from daylum.cal.font import load_font
 
         p = mod.prim
         self.mod = mod

@@ -15,12 +15,12 @@ import math
 import numpy as np
 
 from daylum.core.units import rgb_to_lux
+from daylum.scene.model import material_of
 
 
 def unsampled_glow_luminance(scene) -> float:
     """The largest radiance (in lux units, 179 * luminous weights) of glows with maxrad 0 on
     local surfaces of ``scene`` and its instances (0.0 if there is none)."""
-    from daylum.scene.model import material_of
 
     best, seen, todo = 0.0, set(), [scene]
     while todo:

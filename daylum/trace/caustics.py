@@ -24,7 +24,9 @@ import numpy as np
 
 from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.geometry.hits import continue_origins
+from daylum.lights.local import local_emission
 from daylum.materials import kinds
+from daylum.trace.integrator import Context
 from daylum.trace.shadow import MAX_LAYERS, pass_coefficients
 
 #: a local source's share left out (estimate) above which the sensors are named
@@ -178,8 +180,6 @@ def _direct_lux(ctx, src, P, N, D, local, k=64):
         ds = ctx.lights.distant
         Le = ds.emission(D, P, np.full(len(P), src))
         return (Le @ lum) * ds.omega[src] * np.maximum(np.einsum("ij,ij->i", D, N), 0.0)
-    from daylum.trace.nee import local_emission
-
     x = np.repeat(P, k, axis=0)
     n = np.repeat(N, k, axis=0)
     j = (np.arange(len(x)) % k + 0.5) / k
@@ -213,6 +213,5 @@ def sampling_warnings(scene, sensors):
 
     if not has(scene, set()):
         return [], np.zeros(len(sensors))
-    from daylum.trace.integrator import Context
 
     return unsampled_light(Context(scene), sensors)

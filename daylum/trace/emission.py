@@ -23,9 +23,11 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.core.sampling import dot, mis
+from daylum.lights.virtual_prism import PrismLocal, cover_base
 from daylum.materials import kinds
 from daylum.materials.resolve import chain_colour
 from daylum.trace.nee import ALL_SOURCES
+from daylum.trace.shadow import straight_hit
 
 
 def _bent(S) -> np.ndarray:
@@ -65,7 +67,6 @@ def distant_hits(ctx, S, out: np.ndarray) -> None:
         # by its virtual source
         vm = S.vm
         if len(ctx.lights.virtual):
-            from daylum.lights.virtual_prism import cover_base
 
             vm = np.where(vm >= 0, vm % cover_base(len(ctx.geom.surfaces)), vm)
         for v in ctx.lights.virtual:
@@ -154,7 +155,6 @@ def emitter_hits(ctx, S, H, m: np.ndarray, out: np.ndarray) -> None:
     # virtual source, right after a diffuse event is counted by that virtual source
     vl = getattr(lights, "virtual_local", ())
     if vl:
-        from daylum.lights.virtual_prism import PrismLocal, cover_base
 
         vm = S.vm
         cover = np.where(vm >= 0, vm // cover_base(len(ctx.geom.surfaces)) - 1, -1)
@@ -179,7 +179,6 @@ def emitter_hits(ctx, S, H, m: np.ndarray, out: np.ndarray) -> None:
 def _straight_pdf(ctx, src, x, d0):
     """Light sampling's solid-angle density (k,) of source src for directions d0 (k, 3) from
     points x: 0 where the straight line misses it (the refracted path was not sampled)."""
-    from daylum.trace.shadow import straight_hit
 
     t, N, ok = straight_hit(ctx.geom, x, d0, src.surf)
     p = np.zeros(len(x))

@@ -22,14 +22,18 @@ from daylum.core import rows
 from daylum.core.rng import Dim, r2, segment_keys, uniform
 from daylum.core.sampling import cosine_hemisphere, dot
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
+from daylum.geometry import build
 from daylum.geometry.hits import offset_origins
+from daylum.lights import build_lights
 from daylum.materials import kinds
 from daylum.materials.families import EMIT, LOBES, MIXTURE, PASS
 from daylum.materials.resolve import choose as choose_mixtures
 from daylum.materials.resolve import pattern_and_normal
+from daylum.materials.table import compile_materials
 from daylum.materials.ward import Lobes
 from daylum.trace import antimatter
 from daylum.trace.emission import distant_hits, emitter_hits
+from daylum.trace.medium import advance
 from daylum.trace.nee import nee
 from daylum.trace.state import PathState, Shading, camera_paths, sensor_paths
 
@@ -38,9 +42,6 @@ class Context:
     """Everything built once per scene and worker: geometry, materials, lights."""
 
     def __init__(self, scene, geom=None):
-        from daylum.geometry import build
-        from daylum.lights import build_lights
-        from daylum.materials.table import compile_materials
 
         self.scene = scene
         self.geom = geom if geom is not None else build(scene)
@@ -185,7 +186,6 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None) -> N
             h = geom.intersect(S.o, S.d)
         first = False
         if mats.mists:  # participating media: extinction and in-scattering on the segment
-            from daylum.trace.medium import advance
 
             advance(ctx, S, h, out)
         miss = ~h.hit

@@ -22,58 +22,12 @@ import numpy as np
 
 from daylum.core.rng import Dim, segment_keys, uniform
 from daylum.core.sampling import dot, uniform_cone
+from daylum.errors import SceneError
 from daylum.geometry.hits import continue_origins
+from daylum.lights.local import local_emission, spot_factor
 from daylum.materials import kinds
-from daylum.materials.mist import phase
-
-#: surfaces a probe passes on its way to the next mist surface
-MAX_PROBE = 48
-
-
-def extinction_mists(mats) -> np.ndarray:
-    """(materials,) bool: mist materials that are a medium of their own (not source-only)."""
-    cache = mats.__dict__.get("_ext_mists")
-    if cache is None:
-        cache = np.zeros(len(mats.kind), bool)
-        for mid, mist in mats.mists.items():
-            cache[mid] = not mist.source_only
-        mats.__dict__["_ext_mists"] = cache
-    return cache
-
-
-def source_bits(mats) -> dict:
-    """{mist material id: bit} of the source-only mists (at most 62)."""
-    cache = mats.__dict__.get("_src_bits")
-    if cache is None:
-        ids = sorted(mid for mid, mist in mats.mists.items() if mist.source_only)
-        cache = {mid: k for k, mid in enumerate(ids[:62])}
-        mats.__dict__["_src_bits"] = cache
-    return cache
-
-
-def next_crossing(geom, mats, org, D):
-    """The first mist surface along straight lines org, D (n, 3), through everything else
-    (source-only mists included): (mist material id (n,) or -1, leaving (n,) bool: met from
-    its back)."""
-    n = len(org)
-    mid = np.full(n, -1)
-    leaving = np.zeros(n, bool)
-    live = np.arange(n)
-    o = np.array(org, float)
-    for _ in range(MAX_PROBE):
-        if len(live) == 0:
-            break
-        h = geom.intersect(o[live], D[live])
-        m = np.where(h.hit, mats.surf_mat[np.maximum(h.surf, 0)], 0)
-        is_mist = h.hit & extinction_mists(mats)[m]
-        li = live[is_mist]
-        mid[li] = m[is_mist]
-        leaving[li] = dot(D[li], h.N[is_mist]) > 0
-        on = h.hit & ~is_mist
-        lo = live[on]
-        o[lo], _ = continue_origins(h.P[on], h.N[on], h.eps[on], D[lo])
-        live = lo
-    return mid, leaving
+from daylum.materials.mist import MAX_PROBE, extinction_mists, next_crossing, phase, source_bits
+from daylum.trace.shadow import transmit
 
 
 def start_medium(ctx, org, D) -> np.ndarray:
@@ -185,7 +139,6 @@ def _refuse_nesting(mats, cur, new, entering) -> None:
     bad = (cur >= 0) & (cur != new)
     if not np.any(bad):
         return
-    from daylum.errors import SceneError
 
     k = int(np.flatnonzero(bad)[0])
     inner, outer = mats.mods[int(new[k])].prim, mats.mods[int(cur[k])].prim
@@ -204,9 +157,6 @@ def _far(ctx) -> float:
 def _inscatter(ctx, S, j, t, mid, out, mask=0) -> None:
     """Single scattering of mist mid's sources (and those of the source-only mists in bit mask
     ``mask``) into the segments (length t) of lanes j."""
-    from daylum.trace.nee import local_emission, spot_factor
-    from daylum.trace.shadow import transmit
-
     mats, lights = ctx.mats, ctx.lights
     mist = mats.mists[mid]
     loc, far = _sources(ctx, mid, mask)

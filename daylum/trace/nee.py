@@ -11,59 +11,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.rng import Dim, r2, uniform
-from daylum.core.sampling import dot, mis, uniform_cone
+from daylum.core.rng import Dim, pair, uniform
+from daylum.core.sampling import mis, uniform_cone
 from daylum.geometry.hits import offset_origins
+from daylum.lights.local import local_emission, spot_factor
 from daylum.materials import kinds
 from daylum.trace.shadow import reach, transmit
+from daylum.trace.virtual_local import virtual_local_nee
 
 #: up to this many local sources are all sampled at every vertex (else one, chosen by
 #: power over distance squared); sensor points and first camera hits sample all of them
 ALL_SOURCES = 2
-#: a spotlight's direction-vector length is the distance of its focal point behind the surface
-SPOT_FOCAL = True
-
-
-def _pair(keys, lanes, dim: Dim, index: int, qmc, comp: int = 0):
-    """Components comp, comp + 1 of decision (dim, index) for the lanes: low-discrepancy when
-    qmc is given."""
-    if qmc is None:
-        return uniform(keys[lanes], dim, index, comp), uniform(keys[lanes], dim, index, comp + 1)
-    return r2(qmc[0][lanes], qmc[1][lanes], dim, index, comp)
-
-
-def local_emission(mats, src, wi, dist, y, ny):
-    """Radiance (k, 3) leaving source ``src`` at points y towards -wi (0 off the front/cone)."""
-    m = src.mat
-    k = mats.kind[m]
-    Le = np.broadcast_to(mats.color[m], (len(wi), 3)).copy()
-    chain = mats.chains[m]
-    front = dot(wi, ny) < 0
-    f = np.flatnonzero(front)
-    if chain and len(f):  # in the instance's coordinates for an instanced emitter
-        from daylum.materials.resolve import chain_colour
-
-        # only where light leaves: seen edge-on or from behind a source gives none, and its
-        # pattern is not evaluated there (source.cal's flatcorr divides by Rdot = 0)
-        Le[f] *= chain_colour(mats, chain, np.full(len(f), src.surf), y[f], wi[f], ny[f],
-                              dist[f])
-    ok = front
-    # the axis and radius of this source in world coordinates (an instanced copy's own)
-    if k == kinds.SPOT:
-        ok = ok & (-(wi @ src.aim) >= mats.spot_cos[m])
-    if k == kinds.GLOW:
-        ok = ok & (dist <= src.maxrad)
-    return np.where(ok[:, None], Le, 0.0)
-
-
-def spot_factor(mats, m, dist, flen=None):
-    """Radiance's focal-distance rule: solid angle computed from d + flen instead of d.
-
-    flen : the focal distance in world units (an instanced copy's); default the material's."""
-    if not SPOT_FOCAL or mats.kind[m] != kinds.SPOT:
-        return 1.0
-    f = mats.spot_flen[m] if flen is None else flen
-    return (dist / (dist + f)) ** 2
 
 
 def nee(ctx, P, Ng, eps, keys, evalf, full: bool, qmc=None, anti=None):
@@ -90,8 +48,6 @@ def nee(ctx, P, Ng, eps, keys, evalf, full: bool, qmc=None, anti=None):
     reqs += _sun_requests(v)
     _virtual_suns(v, out)
     if getattr(lights, "virtual_local", None):  # local sources in planar mirrors, prisms
-        from daylum.trace.virtual_local import virtual_local_nee
-
         virtual_local_nee(ctx, P, Ng, eps, keys, evalf, qmc, out)
     if lights.sky is not None:
         reqs += _sky_requests(v)
@@ -145,7 +101,7 @@ def _local_requests(v) -> list:
     reqs = []
     for i, lanes, psel in _local_plan(v):
         src = lights.local[i]
-        u1, u2 = _pair(v.keys, lanes, Dim.LOCAL_SOURCE, i, v.qmc)
+        u1, u2 = pair(v.keys, lanes, Dim.LOCAL_SOURCE, i, v.qmc)
         u3 = uniform(v.keys[lanes], Dim.LOCAL_SOURCE, i, 2)
         wi, dist, pdf, y, ny = src.sample(v.P[lanes], u1, u2, u3)
         Le = local_emission(mats, src, wi, dist, y, ny)
@@ -175,7 +131,7 @@ def _sun_requests(v) -> list:
     dist_set = lights.distant
     reqs = []
     for j, s in enumerate(lights.suns):
-        u1, u2 = _pair(v.keys, np.arange(m), Dim.SUN, j, v.qmc)
+        u1, u2 = pair(v.keys, np.arange(m), Dim.SUN, j, v.qmc)
         axis = np.broadcast_to(dist_set.dirs[s], (m, 3)).copy()
         wi = uniform_cone(axis, np.full(m, dist_set.cosh[s]), u1, u2)
         src = dist_set.which(wi)
@@ -201,7 +157,7 @@ def _virtual_suns(v, out) -> None:
         lanes = np.flatnonzero(vs.usable(P))
         if len(lanes) == 0:
             continue
-        u1, u2 = _pair(v.keys, lanes, Dim.VIRTUAL_SUN, j, v.qmc)
+        u1, u2 = pair(v.keys, lanes, Dim.VIRTUAL_SUN, j, v.qmc)
         axis = np.broadcast_to(vs.dir, (len(lanes), 3)).copy()
         cone = dist_set.cosh[vs.sun] if getattr(vs, "spread", None) is None else vs.spread
         wi = uniform_cone(axis, np.full(len(lanes), cone), u1, u2)
@@ -235,7 +191,7 @@ def _sky_requests(v) -> list:
     dist_set = lights.distant
     u0 = uniform(v.keys, Dim.SKY, 0, 0)
     u1 = uniform(v.keys, Dim.SKY, 0, 1)
-    u2, u3 = _pair(v.keys, np.arange(m), Dim.SKY, 0, v.qmc, comp=2)
+    u2, u3 = pair(v.keys, np.arange(m), Dim.SKY, 0, v.qmc, comp=2)
     wi = lights.sky.sample(u1, u2, u3)
     if lights.portals is not None:
         use_p = u0 < lights.q_portal

@@ -17,9 +17,11 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.core.sampling import dot
-from daylum.geometry.hits import offset_origins
+from daylum.geometry.hits import continue_origins, offset_origins
 from daylum.materials import kinds
-from daylum.materials.resolve import material_colours
+from daylum.materials.mist import extinction_mists, next_crossing
+from daylum.materials.resolve import material_colours, shadow_mix
+from daylum.trace.antimatter import resolve
 
 MAX_LAYERS = 12
 
@@ -32,7 +34,6 @@ def pass_coefficients(mats, m: np.ndarray, D: np.ndarray, N: np.ndarray, from_gl
     is a mixture."""
     if P is not None and getattr(mats, "mixtures", None) and \
             np.any(mats.kind[m] == kinds.MIXTURE):
-        from daylum.materials.resolve import shadow_mix
 
         return shadow_mix(mats, m, D, N, from_glow, P, t, pass_coefficients, surf)
     T = np.zeros((len(m), 3))
@@ -127,7 +128,6 @@ def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
         if mist:
             _mist_stretch(mats, m, D[lh], h.N[hit], h.t[hit], pend, lh, T)
         if anti_sub is not None:
-            from daylum.trace.antimatter import resolve
 
             m, ap, anti[lh] = resolve(geom, mats, anti_sub, m, D[lh], h.take(hit), anti[lh])
             m = np.where(ap, 0, m)
@@ -167,8 +167,6 @@ def _refracting(mats) -> list:
 def _mist_stretch(mats, m, D, N, t, pend, lanes, T) -> None:
     """Shadow-ray stretches ending at the surfaces m (rows ``lanes``): a mist surface left
     through its back closes a stretch inside it (pend + t long), one entered, outside."""
-    from daylum.trace.medium import extinction_mists
-
     is_mist = extinction_mists(mats)[m]
     out = is_mist & (dot(D, N) > 0)
     for mid in np.unique(m[out]):
@@ -181,8 +179,6 @@ def _mist_stretch(mats, m, D, N, t, pend, lanes, T) -> None:
 def _mist_last(geom, mats, o, D, target, last, pend, T) -> None:
     """The stretch to a local source: inside a mist if the next mist surface beyond the
     source is left through its back."""
-    from daylum.trace.medium import next_crossing
-
     j = np.flatnonzero((target >= 0) & np.any(T > 0, axis=1) & np.isfinite(last))
     if len(j) == 0:
         return
@@ -231,7 +227,6 @@ def reach(geom, mats, org, D, target):
 def straight_hit(geom, org, D, surf: int):
     """Where the straight lines org, D (n, 3) first meet surface ``surf``, whatever lies
     between: (t (n,) distance, N (n, 3) its normal, ok (n,) bool: met at all)."""
-    from daylum.geometry.hits import continue_origins
 
     n = len(org)
     t = np.zeros(n)

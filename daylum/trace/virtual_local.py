@@ -20,8 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.core.rng import Dim, uniform
+from daylum.core.rng import Dim, pair, uniform
 from daylum.geometry.hits import offset_origins
+from daylum.lights.local import local_emission, spot_factor
 from daylum.lights.virtual_prism import PrismLocal
 from daylum.materials import kinds
 from daylum.trace.shadow import reach, transmit
@@ -33,8 +34,6 @@ ALL_PAIRS = 8
 
 def virtual_local_nee(ctx, P, Ng, eps, keys, evalf, qmc, out) -> None:
     """Add (in place, ``out`` (m, 3)) the light of local sources through planar mirrors."""
-    from daylum.trace.nee import _pair, local_emission, spot_factor
-
     lights, mats, geom = ctx.lights, ctx.mats, ctx.geom
     vl = getattr(lights, "virtual_local", ())
     if not vl:
@@ -52,7 +51,7 @@ def virtual_local_nee(ctx, P, Ng, eps, keys, evalf, qmc, out) -> None:
         if len(lanes) == 0:
             continue
         src = lights.local[v.src]
-        u1, u2 = _pair(keys, lanes, Dim.VIRTUAL_LOCAL, j, qmc)
+        u1, u2 = pair(keys, lanes, Dim.VIRTUAL_LOCAL, j, qmc)
         u3 = uniform(keys[lanes], Dim.VIRTUAL_LOCAL, j, 2)
         if isinstance(v, PrismLocal):
             _through_prism(ctx, v, src, lanes, inv_p, P, Ng, eps, (u1, u2, u3), evalf, out)
@@ -90,8 +89,6 @@ def _through_prism(ctx, v, src, lanes, inv_p, P, Ng, eps, u, evalf, out) -> None
     """Add the light of local source ``src`` through prism virtual source v (PrismLocal) at
     the points P[lanes]: sampled from their pre-images, redirected where the shadow ray
     meets the prism, found where the redirected ray meets the source."""
-    from daylum.trace.nee import local_emission, spot_factor
-
     mats, geom = ctx.mats, ctx.geom
     ws, dist, pdf, y, ny = src.sample(v.preimage(P[lanes]), *u)
     wi = v.forward(ws)
