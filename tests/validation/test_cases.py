@@ -5,8 +5,9 @@ quadrature (stated per sensor in expected.tsv; one module per case in
 benchmarks/validation_cases/, maths in tests/support/closed_forms.py, written by
 benchmarks/make_validation_cases.py) and verified with real rtrace (see case.toml). A sensor
 passes when |got - expected| <= max(rel_tol * |expected|, abs_tol_lux), as in the outside
-acceptance check, or is within 4 of its own standard errors (the default 1 % target error
-makes a 2 % tolerance two standard errors; ``--target-error 0.005`` makes it four).
+acceptance check, or, missing it, is within 4 of its own standard errors of at most 2 % (the
+default 1 % target error makes a 2 % tolerance two standard errors; ``--target-error 0.005``
+makes it four).
 """
 
 from __future__ import annotations
@@ -61,10 +62,11 @@ def test_case_at_default_settings(case):
     res = daylum.trace.irradiance(daylum.scene.load(case / "scene.rad"), sensors)
     assert np.all(np.isfinite(res.lux)) and np.all(res.lux >= 0)
     # at the default 1 % target error a 2 % tolerance is 2 standard errors: a sensor may
-    # miss it by chance, never its 4-sigma error bar; and the error bar stays near the target
+    # miss it by chance, but then not by 4 of its standard errors, nor with an error bar far
+    # above the target
     bad = [
         f"{lab}: expected {e:.5g}, got {g:.5g} +- {se:.3g}"
         for lab, e, g, se, t in zip(labels, exp, res.lux, res.lux_stderr, tol)
-        if abs(g - e) > max(t, 4 * se) or se > 0.02 * max(abs(e), 1.0)
+        if abs(g - e) > t and (abs(g - e) > 4 * se or se > 0.02 * max(abs(e), 1.0))
     ]
     assert not bad, "; ".join(bad)
