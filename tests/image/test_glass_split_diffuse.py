@@ -51,8 +51,8 @@ def test_both_branches_of_a_split_ray_reach_the_picture(tmp_path):
     dirs = np.tile([1.0, 0, 0], (64, 1))
     res = daylum.trace.radiance(scene, org, dirs, samples=4, workers=1, direct_only=True,
                                 cache="off")
-    got, err = res.rgb[:, 1], res.rgb_stderr[:, 1]
-    # both walls' light is there (either alone is 96 % or 4 % of it); what is left is the
-    # noise of sampling the suns' discs, within its reported error
-    assert np.all(np.abs(got - expected) <= 4 * err + 1e-4 * expected), (got, err, expected)
-    assert abs(got.mean() / expected - 1) < 2e-3
+    got = res.rgb[:, 1]
+    # both walls' light is there in every ray (either alone is 96 % or 4 % of it); what is
+    # left is the noise of sampling the suns' discs (about 0.1 % a ray)
+    assert np.all(np.abs(got / expected - 1) < 0.01), (got, expected)
+    assert abs(got.mean() / expected - 1) < 1e-3, (got.mean(), expected)
