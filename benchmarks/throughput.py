@@ -9,7 +9,8 @@ own occlusion tests) and the share of wall time spent
   embree     inside embreex's ``EmbreeScene.run`` (float32 casts),
   geometry   the wrappers around it: clipping to the frame, float64 refinement, hit details,
   lights     light sampling (next-event estimation, shadow-ray transmission),
-  shading    material shading (``_shade_*``), emission at hits, patterns,
+  shading    material shading (``integrator._scatter`` and the specular families'
+             ``shade``), emission at hits, patterns,
   loop       the wavefront loop itself: sorting by family, masks, compaction, state copies,
   process    everything else of the run: scene load, context build, keys, reductions.
 
@@ -98,7 +99,9 @@ def instrument(prof: Profile) -> None:
     """Wrap the tracer's functions with the profile's timers (once per process)."""
     from daylum.geometry import geometry, triangles
     from daylum.geometry.hits import Hits
+    from daylum.materials import dielectric, glass, mirror, prism
     from daylum.trace import emission, integrator, nee, shadow
+    from daylum.trace.state import PathState
 
     init = triangles.TriangleSet.__init__
 
@@ -121,14 +124,13 @@ def instrument(prof: Profile) -> None:
     integrator.nee = prof.wrap("lights", nee.nee)
     nee.transmit = prof.wrap("lights", shadow.transmit)
     nee.reach = prof.wrap("lights", shadow.reach)
-    for name in dir(integrator):
-        if name.startswith("_shade_"):
-            setattr(integrator, name, prof.wrap("shading", getattr(integrator, name)))
+    integrator._scatter = prof.wrap("shading", integrator._scatter)
+    for fam in (dielectric.FAMILY, glass.FAMILY, mirror.FAMILY, prism.FAMILY):
+        type(fam).shade = prof.wrap("shading", type(fam).shade)
     integrator.emitter_hits = prof.wrap("shading", emission.emitter_hits)
     integrator.distant_hits = prof.wrap("shading", emission.distant_hits)
-    for name in ("_take", "_run"):
-        if hasattr(integrator, name):
-            setattr(integrator, name, prof.wrap("loop", getattr(integrator, name)))
+    PathState.take = prof.wrap("loop", PathState.take)
+    integrator._run = prof.wrap("loop", integrator._run)
 
 
 def replay(record) -> tuple[int, float]:
