@@ -158,19 +158,14 @@ def trace_rays(ctx: Context, org, dirs, keys, settings, tmax=None, cache=None) -
 
 def _run_cached(ctx, S, out, settings, cache, log, tmax0=None) -> None:
     """_run, with paths ending at the irradiance cache's records when ``cache`` is given
-    (the cache and the log of its use ride on the context for the shading functions)."""
-    if cache is None:
-        _run(ctx, S, out, settings, tmax0)
-        return
-    S.gather = np.ones(len(S.lane), bool)
-    ctx.cache, ctx.cache_log = cache, log
-    try:
-        _run(ctx, S, out, settings, tmax0)
-    finally:
-        ctx.cache = ctx.cache_log = None
+    (``log`` receives their use)."""
+    if cache is not None:
+        S.gather = np.ones(len(S.lane), bool)
+    _run(ctx, S, out, settings, tmax0, cache, log)
 
 
-def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None) -> None:
+def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None, cache=None,
+         log=None) -> None:
     geom, mats = ctx.geom, ctx.mats
     bounces = 0 if settings.direct_only else settings.bounces
     max_seg = bounces + 16
@@ -223,7 +218,7 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None) -> N
         if np.any(k == kinds.PRISM):
             newS.d = S.d.copy()
         spawn: list[PathState] = []         # extra lanes made by splitting (glass)
-        b = Shading(ctx, S, H, m, newS, keep, out, bounces, spawn)
+        b = Shading(ctx, S, H, m, newS, keep, out, bounces, spawn, settings, cache, log)
         em = np.isin(k, _emitting(mats))
         if np.any(em):
             emitter_hits(ctx, S.take(em), H.take(em), m[em], out)
@@ -301,7 +296,7 @@ def _scatter(b: Shading, i: np.ndarray, fam) -> None:
     # survivor goes on at the threshold weight and weights never grow. Paths in bright rooms
     # keep their first bounces deterministic: in a 0.8 furnace, roulette from the first
     # bounces made the number of bounces the main noise (2-3 % per sensor at 8192 paths).
-    rr = (depth >= settings_rr(ctx)) & ok & ~passthru
+    rr = (depth >= b.settings.rr_depth) & ok & ~passthru
     if np.any(rr):
         r = rows.max3(nb) / S.beta0[i]
         q = np.clip(r / RR_THRESHOLD, 0.05, 1.0)
@@ -341,7 +336,7 @@ def _gather(b: Shading, i, Ng, n, lob, want, fam):
     cand = np.flatnonzero(want & fam.cacheable(ctx.mats, b.m[i]))
     if len(cand) == 0:
         return done
-    cache = ctx.cache
+    cache = b.cache
     rec, w, ok = cache.weights(H.P[i[cand]], n[cand])
     j = cand[ok]
     if len(j) == 0:
@@ -352,19 +347,14 @@ def _gather(b: Shading, i, Ng, n, lob, want, fam):
     rho = beta[j] * lob.cd[j] / np.pi
     Er = cache.value(rec, w)
     np.add.at(b.out, lane[j], beta[j] * c + rho * Er)
-    if ctx.cache_log is not None:
+    if b.cache_log is not None:
         El = cache.E[rec] @ LUM  # (q, K) luminance of the records used
         num = np.einsum("qc,qkc,c->qk", rho, cache.E[rec], LUM)
         g = np.where(El > 0, w * num / np.where(El > 0, El, 1.0), 0.0)
         used = w > 0
-        ctx.cache_log.append((np.repeat(lane[j], used.sum(axis=1)), rec[used], g[used]))
+        b.cache_log.append((np.repeat(lane[j], used.sum(axis=1)), rec[used], g[used]))
     done[j] = True
     return done
-
-
-def settings_rr(ctx) -> int:
-    """Diffuse/glossy events before Russian roulette (set on the context by the caller)."""
-    return getattr(ctx, "rr_depth", 3)
 
 
 def _nee_dims(ctx, H, idx, Ng, keys, sub, full, anti=None):

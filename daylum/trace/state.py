@@ -130,6 +130,9 @@ class Shading:
     out: np.ndarray
     bounces: int
     spawn: list
+    settings: object = None  # the run's Settings (``daylum.trace.settings``)
+    cache: object = None     # the irradiance cache paths may end at (``daylum.trace.cache``)
+    cache_log: list | None = None  # receives (lane, record, lux weight) of the cache's use
 
     def add(self, lanes: np.ndarray, values: np.ndarray) -> None:
         """Add light values (k, 3) to the output rows of the lanes (k,) of S."""
