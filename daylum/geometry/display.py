@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.geometry.build import build
 from daylum.geometry.surface import GeomSurface
 from daylum.geometry.triangulate import plane_basis
 
@@ -16,8 +17,6 @@ def display_mesh(scene, *, segments: int = 32, geometry=None):
     counter-clockwise.
     """
     if geometry is None:
-        from daylum.geometry.build import build
-
         geometry = build(scene)
     verts, faces, surf = [], [], []
     base = 0

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from daylum.scene.model import material_of
+
 #: surface kinds whose shape is a set of triangles
 TRIANGLE_KINDS = ("polygon", "mesh")
 #: quadric kinds and the sign of their front side relative to the outward normal
@@ -142,8 +144,6 @@ class GeomSurface:
         """True when the material at the end of the modifier chain emits (light, glow, ...)."""
         if self.material is None:
             return False
-        from daylum.scene.model import material_of
-
         mat = material_of(self.material)
         return bool(mat is not None and getattr(mat.spec, "emits", False))
 

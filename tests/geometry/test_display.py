@@ -57,8 +57,8 @@ def test_build_once_per_scene_object():
 
 
 def test_only_the_machinery_a_scene_needs_is_built():
-    """Polygons only: no quadric tables, no broad phase, the quadric module is never imported;
-    one sphere: no Embree scene at all (a slab test, embreex is not even imported)."""
+    """Polygons only: no quadric tables, no broad phase; one sphere: no Embree scene at all (a
+    slab test, embreex is not even imported)."""
     import subprocess
     import sys
 
@@ -69,7 +69,7 @@ from handmade import scene
 import daylum.geometry as G
 g = G.build(scene({spec}))
 print(g._tris is None, g._tables == (), g._broad is None or g._broad._scene is None,
-      'daylum.geometry.quadrics' in sys.modules, 'embreex' in sys.modules)
+      'embreex' in sys.modules)
 """
     from pathlib import Path
 
@@ -83,5 +83,5 @@ print(g._tris is None, g._tables == (), g._broad is None or g._broad._scene is N
         ).stdout.split()
         for spec in (poly, sph)
     ]  # fmt: skip
-    assert out[0] == ["False", "True", "True", "False", "True"]
-    assert out[1] == ["True", "False", "True", "True", "False"]
+    assert out[0] == ["False", "True", "True", "True"]
+    assert out[1] == ["True", "False", "True", "False"]
