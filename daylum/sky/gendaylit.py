@@ -10,6 +10,7 @@ uses daylum's own ``daylum/lib/perezlum.cal``.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -187,22 +188,29 @@ def _direction(alt, azi):
     return (-math.sin(azi) * math.cos(alt), -math.cos(azi) * math.cos(alt), math.sin(alt))
 
 
-def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, warns) -> None:
-    zen_deg = 90 - alt * (180 / math.pi)
-    water = math.exp(0.07 * o.dew_point - 0.075)
-    sky.water = water
-    ecc = pm.eccentricity(daynumber)
+class _Atmosphere:
+    """gendaylit's state for one sky: the zenith angle (clamped to 90 degrees the first time the
+    air mass is asked for below the horizon), precipitable water, the eccentricity factor, and
+    its checks of the input values. Warnings go to ``warns``; ``_ErrorSky`` where gendaylit
+    prints its zero sky."""
 
-    def zrad():
-        return zen_deg * DEG
+    def __init__(self, o: GendaylitOptions, alt: float, daynumber: float, warns: list[str]):
+        self.alt = alt
+        self.zen_deg = 90 - alt * (180 / math.pi)
+        self.water = math.exp(0.07 * o.dew_point - 0.075)
+        self.ecc = pm.eccentricity(daynumber)
+        self.warns = warns
 
-    def mass():
-        nonlocal zen_deg
-        if zen_deg > 90:
-            warns.append("Warning: air mass has reached the maximal value")
-            zen_deg = 90.0
-        return pm.air_mass(zen_deg)
+    def zrad(self) -> float:
+        return self.zen_deg * DEG
 
+    def mass(self) -> float:
+        if self.zen_deg > 90:
+            self.warns.append("Warning: air mass has reached the maximal value")
+            self.zen_deg = 90.0
+        return pm.air_mass(self.zen_deg)
+
+    @staticmethod
     def clamp(eps, dl):
         if eps < pm.CLEARNESS_MIN:
             eps = pm.CLEARNESS_MIN
@@ -210,15 +218,16 @@ def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, war
             eps = pm.CLEARNESS_MAX - 0.001
         return eps, min(max(dl, pm.BRIGHTNESS_MIN), pm.BRIGHTNESS_MAX)
 
-    def check(dn, dh, what, limit):
+    def check(self, dn, dh, what, limit):
         """gendaylit's checks of direct/diffuse values (what: irradiance or illuminance)."""
+        warns = self.warns
         if dn < 0:
             warns.append(f"Warning: direct {what} < 0. Using 0.0")
             dn = 0.0
         if dh < 0:
             warns.append(f"Warning: diffuse {what} < 0. Using 0.0")
             dh = 0.0
-        if dn + dh == 0 and alt > 0:
+        if dn + dh == 0 and self.alt > 0:
             warns.append(f"Warning: zero {what} at sun altitude > 0, printing error sky")
             raise _ErrorSky
         if dn > limit:
@@ -226,70 +235,109 @@ def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, war
             raise _ErrorSky
         return dn, dh
 
-    def check_irr(dn, dh):
-        return check(dn, dh, "irradiance", pm.SOLAR_CONSTANT)
+    def check_irr(self, dn, dh):
+        return self.check(dn, dh, "irradiance", pm.SOLAR_CONSTANT)
 
-    def check_ill(dn, dh):
-        return check(dn, dh, "illuminance", pm.SOLAR_CONSTANT_LUX)
+    def check_ill(self, dn, dh):
+        return self.check(dn, dh, "illuminance", pm.SOLAR_CONSTANT_LUX)
 
-    def diff_eff(eps, dl):
+    def diff_eff(self, eps, dl):
         if math.isnan(eps):  # no light at all with the sun down: 0/0 clearness
             return 1.0
-        eps, dl = clamp(eps, dl)
-        v = pm.diffuse_efficacy(eps, dl, zrad(), water)
+        eps, dl = self.clamp(eps, dl)
+        v = pm.diffuse_efficacy(eps, dl, self.zrad(), self.water)
         if v is None:
-            warns.append(f"Warning: sky clearness (= {eps:.3f}) too high, printing error sky")
+            self.warns.append(
+                f"Warning: sky clearness (= {eps:.3f}) too high, printing error sky"
+            )
             raise _ErrorSky
         return v
 
-    def from_irradiance(dn, dh):
-        dl = dh * mass() / (pm.SOLAR_CONSTANT * ecc)
-        eps = pm.clearness(dh, dn, zrad())
-        return clamp(eps, dl)
+    def dir_eff(self, eps, dl):
+        return pm.direct_efficacy(eps, dl, self.zrad(), self.water)
 
+    def from_irradiance(self, dn, dh):
+        dl = dh * self.mass() / (pm.SOLAR_CONSTANT * self.ecc)
+        eps = pm.clearness(dh, dn, self.zrad())
+        return self.clamp(eps, dl)
+
+
+def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, warns) -> None:
+    """Fill in the Perez numbers of ``sky``: the input turned into clearness, brightness and
+    direct/diffuse irradiance and illuminance, then the sky's coefficients and levels."""
+    at = _Atmosphere(o, alt, daynumber, warns)
+    sky.water = at.water
     dn_ill = dh_ill = 0.0
-    kind, vals = o.kind, o.values
-    if kind == "P":
-        eps, dl = clamp(*vals)
-        dh = dl / mass() * (pm.SOLAR_CONSTANT * ecc)
-        dn = dh * ((eps - 1) * (1 + 1.041 * zrad() ** 3))
-        dn, dh = check_irr(dn, dh)
-    elif kind == "L":
-        dn_ill, dh_ill = check_ill(*vals)
-        dh = dh_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
-        dn = dn_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
-        eps, dl = from_irradiance(dn, dh)
-        t1 = t2 = 0.1
-        count = 0
-        while (abs(dh - t1) > 10 or abs(dn - t2) > 10 or True) and count != 9:
-            t1, t2 = dh, dn
-            count += 1
-            dh = dh_ill / diff_eff(eps, dl)
-            de = pm.direct_efficacy(eps, dl, zrad(), water)
-            dn = 0.0 if de < 0.1 else dn_ill / de
-            eps, dl = from_irradiance(dn, dh)
-        eps, dl = clamp(eps, dl)
+    if o.kind == "P":
+        eps, dl, dn, dh = _from_perez(at, o.values)
+    elif o.kind == "L":
+        eps, dl, dn, dh, dn_ill, dh_ill = _from_illuminance(at, o.values)
     else:
-        if kind == "E":
-            dn, dh, notes = pm.erbs_split(vals[0], alt, ecc, warns)
-            sky.comments += notes
-        else:
-            dn, dh = vals[0], vals[1]
-            if kind == "G":
-                if alt <= 0:
-                    warns.append("Warning: sun altitude < 0, proceed with irradiance values of "
-                                 "zero")
-                    dn = dh = 0.0
-                else:
-                    dn = dn / math.sin(alt)
-        dn, dh = check_irr(dn, dh)
-        eps, dl = from_irradiance(dn, dh)
-    if kind != "L" and o.output in (0, 2):
-        dh_ill = dh * diff_eff(eps, dl)
-        dn_ill = dn * pm.direct_efficacy(eps, dl, zrad(), water)
-        dn_ill, dh_ill = check_ill(dn_ill, dh_ill)
+        eps, dl, dn, dh = _from_irradiance(at, sky, o.kind, o.values)
+    if o.kind != "L" and o.output in (0, 2):
+        dh_ill = dh * at.diff_eff(eps, dl)
+        dn_ill = dn * at.dir_eff(eps, dl)
+        dn_ill, dh_ill = at.check_ill(dn_ill, dh_ill)
     sky.epsilon, sky.delta = eps, dl
-    z = zrad()
+    _levels(sky, o, at, eps, dl, dn, dh, dn_ill, dh_ill)
+
+
+def _from_perez(at: _Atmosphere, vals):
+    """-P: clearness and brightness given; (eps, delta, direct-normal, diffuse) irradiance."""
+    eps, dl = at.clamp(*vals)
+    dh = dl / at.mass() * (pm.SOLAR_CONSTANT * at.ecc)
+    dn = dh * ((eps - 1) * (1 + 1.041 * at.zrad() ** 3))
+    dn, dh = at.check_irr(dn, dh)
+    return eps, dl, dn, dh
+
+
+def _from_illuminance(at: _Atmosphere, vals):
+    """-L: direct-normal and diffuse illuminance given; the irradiances found as gendaylit
+    does, by nine fixed-point steps through the luminous efficacies."""
+    dn_ill, dh_ill = at.check_ill(*vals)
+    dh = dh_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
+    dn = dn_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
+    eps, dl = at.from_irradiance(dn, dh)
+    t1 = t2 = 0.1
+    count = 0
+    while (abs(dh - t1) > 10 or abs(dn - t2) > 10 or True) and count != 9:
+        t1, t2 = dh, dn
+        count += 1
+        dh = dh_ill / at.diff_eff(eps, dl)
+        de = at.dir_eff(eps, dl)
+        dn = 0.0 if de < 0.1 else dn_ill / de
+        eps, dl = at.from_irradiance(dn, dh)
+    eps, dl = at.clamp(eps, dl)
+    return eps, dl, dn, dh, dn_ill, dh_ill
+
+
+def _from_irradiance(at: _Atmosphere, sky: PerezSky, kind: str, vals):
+    """-W (direct-normal, diffuse), -G (direct-horizontal, diffuse) or -E (global, split as
+    Erbs): (eps, delta, direct-normal, diffuse) irradiance."""
+    alt = at.alt
+    if kind == "E":
+        dn, dh, notes = pm.erbs_split(vals[0], alt, at.ecc, at.warns)
+        sky.comments += notes
+    else:
+        dn, dh = vals[0], vals[1]
+        if kind == "G":
+            if alt <= 0:
+                at.warns.append(
+                    "Warning: sun altitude < 0, proceed with irradiance values of zero"
+                )
+                dn = dh = 0.0
+            else:
+                dn = dn / math.sin(alt)
+    dn, dh = at.check_irr(dn, dh)
+    eps, dl = at.from_irradiance(dn, dh)
+    return eps, dl, dn, dh
+
+
+def _levels(sky: PerezSky, o, at: _Atmosphere, eps, dl, dn, dh, dn_ill, dh_ill) -> None:
+    """The Perez coefficients, the diffuse normalisation, the sun's radiance and the ground
+    brightness of ``sky`` (in the unit of ``-O``)."""
+    alt = at.alt
+    z = at.zrad()
     coef = pm.coefficients(z, eps, dl)
     integral = pm.patch_integral(coef, z)
     target = (dh_ill / WHITE_EFFICACY, dh, dh_ill)[o.output]
@@ -314,7 +362,9 @@ def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, war
         ground += 6.8e-5 / math.pi * solar * sky.direction[2]
     ground *= o.ground_reflectance
     if coef[1] > 0:
-        warns.append(f"Warning: positive Perez parameter B (= {coef[1]:f}), printing error sky")
+        at.warns.append(
+            f"Warning: positive Perez parameter B (= {coef[1]:f}), printing error sky"
+        )
         raise _ErrorSky
     sky.coef, sky.diffuse_norm, sky.ground, sky.solar = coef, norm, ground, solar
     sky.target_diffuse = target
@@ -350,8 +400,6 @@ def format_gendaylit(sky: PerezSky, argv0: str = "gendaylit", calfile: str = "pe
 
 def gendaylit_text(argv: list[str], prog: str = "gendaylit", warn=None) -> str:
     """Scene text for a gendaylit command line; warnings go to ``warn`` (default: stderr)."""
-    import sys
-
     o = parse_gendaylit(argv, prog)
     sky = compute_gendaylit(o, prog)
     if not o.quiet:
