@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.geometry.earclip import LINKED, ear_clip, ear_clip_linked
+
 
 @dataclass(frozen=True)
 class PolygonTriangles:
@@ -72,7 +74,7 @@ def triangulate_polygon(vertices: np.ndarray) -> PolygonTriangles:
     u, w = plane_basis(n)
     c = v.mean(axis=0)
     p2 = np.stack([(v - c) @ u, (v - c) @ w], axis=1)
-    idx, stuck = (_ear_clip if len(p2) <= LINKED else _ear_clip_linked)(p2, size)
+    idx, stuck = (ear_clip if len(p2) <= LINKED else ear_clip_linked)(p2, size)
     if stuck and not note:
         note = "self-intersecting polygon (triangulated as well as possible)"
     tris = v[np.asarray(idx, dtype=np.int64).reshape(-1, 3)] if idx else empty
@@ -88,6 +90,8 @@ def _snap(v: np.ndarray, tol: float) -> np.ndarray:
     """Vertices (n, 3) with each one replaced by the first vertex within tol of it."""
     n = len(v)
     if n > 1024:  # the same rule through a k-d tree: memory and time near linear
+        # deferred: scipy.spatial takes longer to import than most scenes take to build, and
+        # only polygons of over 1024 vertices need it
         from scipy.spatial import cKDTree
 
         pairs = cKDTree(v).query_pairs(tol, p=np.inf, output_type="ndarray")
@@ -101,231 +105,6 @@ def _snap(v: np.ndarray, tol: float) -> np.ndarray:
     if np.all(first == np.arange(n)):
         return v
     return v[first]
-
-
-def _cross2(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
-
-
-def _ear_clip(p: np.ndarray, size: float) -> tuple[list[int], bool]:
-    """Ear clipping of a counter-clockwise weakly simple 2-D polygon (n, 2).
-
-    Returns the flat list of triangle vertex indices and whether a fallback clip was needed.
-    """
-    tol_len = 1e-9 * size
-    tol_area = 1e-12 * size * size
-    # drop consecutive duplicates (and a closing vertex equal to the first)
-    ring = [0]
-    for i in range(1, len(p)):
-        if np.max(np.abs(p[i] - p[ring[-1]])) > tol_len:
-            ring.append(i)
-    while len(ring) > 1 and np.max(np.abs(p[ring[-1]] - p[ring[0]])) <= tol_len:
-        ring.pop()
-    out: list[int] = []
-    stuck = False
-    while len(ring) > 3:
-        m = len(ring)
-        pts = p[ring]
-        prv = np.roll(pts, 1, axis=0)
-        nxt = np.roll(pts, -1, axis=0)
-        cr = (pts[:, 0] - prv[:, 0]) * (nxt[:, 1] - pts[:, 1]) - (pts[:, 1] - prv[:, 1]) * (
-            nxt[:, 0] - pts[:, 0]
-        )
-        flat = np.flatnonzero(np.abs(cr) <= tol_area)
-        if len(flat):
-            # collinear vertex or a spike: remove it, it adds no area
-            del ring[int(flat[0])]
-            continue
-        clipped = False
-        # strict test first; then vertices within a small distance of an ear's sides stop
-        # counting (nearly coincident seams that cross by a hair)
-        for slack in (0.0, 1e-5 * size, 1e-3 * size):
-            for a in np.flatnonzero(cr > 0):
-                a = int(a)
-                ia, ib, ic = (a - 1) % m, a, (a + 1) % m
-                if _ear_is_empty(pts, cr <= 0, ia, ib, ic, tol_len, slack):
-                    out += [ring[ia], ring[ib], ring[ic]]
-                    del ring[ib]
-                    clipped = True
-                    break
-            if clipped:
-                stuck = stuck or slack > 1e-4 * size
-                break
-        if not clipped:
-            # no valid ear (self-intersecting outline): clip the most convex corner anyway
-            stuck = True
-            a = int(np.argmax(cr))
-            if cr[a] > 0:
-                out += [ring[(a - 1) % m], ring[a], ring[(a + 1) % m]]
-            del ring[a]
-    if len(ring) == 3 and _cross2(p[ring[0]], p[ring[1]], p[ring[2]]) > tol_area:
-        out += ring
-    return out, stuck
-
-
-
-# Polygons with more vertices than this are clipped by _ear_clip_linked: a linked ring and a
-# grid of reflex vertices, so a 20,000-vertex outline takes about linear time (the array
-# clipper above re-tests every vertex at every clip: cubic).
-LINKED = 256
-
-
-def _ear_clip_linked(p: np.ndarray, size: float) -> tuple[list[int], bool]:
-    """Ear clipping as :func:`_ear_clip` for large polygons, in near-linear time.
-
-    Only reflex vertices can lie inside an ear of a simple polygon, so an ear is tested
-    against the reflex vertices in the grid cells its bounding box covers.
-    """
-    tol_len = 1e-9 * size
-    tol_area = 1e-12 * size * size
-    xs, ys = p[:, 0].tolist(), p[:, 1].tolist()
-    ring = [0]
-    for i in range(1, len(p)):
-        j = ring[-1]
-        if max(abs(xs[i] - xs[j]), abs(ys[i] - ys[j])) > tol_len:
-            ring.append(i)
-    while len(ring) > 1 and max(abs(xs[ring[-1]] - xs[ring[0]]),
-                                abs(ys[ring[-1]] - ys[ring[0]])) <= tol_len:
-        ring.pop()
-    m = len(ring)
-    if m < 3:
-        return [], False
-    nxt = {ring[k]: ring[(k + 1) % m] for k in range(m)}
-    prv = {ring[k]: ring[k - 1] for k in range(m)}
-
-    def cross(a, b, c):
-        return (xs[b] - xs[a]) * (ys[c] - ys[b]) - (ys[b] - ys[a]) * (xs[c] - xs[b])
-
-    x0, y0 = min(xs[i] for i in ring), min(ys[i] for i in ring)
-    cells = max(1, int(m ** 0.5))
-    cw = max(max(xs[i] for i in ring) - x0, max(ys[i] for i in ring) - y0, tol_len) / cells
-
-    def cell(i):
-        return int((xs[i] - x0) / cw), int((ys[i] - y0) / cw)
-
-    grid: dict = {}
-    reflex = set()
-    for i in ring:
-        if cross(prv[i], i, nxt[i]) <= 0:
-            reflex.add(i)
-            grid.setdefault(cell(i), set()).add(i)
-
-    def unreflex(i):
-        if i in reflex and cross(prv[i], i, nxt[i]) > 0:
-            reflex.discard(i)
-            grid[cell(i)].discard(i)
-
-    def empty(a, b, c):
-        ax, ay, bx, by, cx, cy = xs[a], ys[a], xs[b], ys[b], xs[c], ys[c]
-        lo_x, hi_x = int((min(ax, bx, cx) - x0) / cw), int((max(ax, bx, cx) - x0) / cw)
-        lo_y, hi_y = int((min(ay, by, cy) - y0) / cw), int((max(ay, by, cy) - y0) / cw)
-        eps = tol_area
-        for gx in range(lo_x, hi_x + 1):
-            for gy in range(lo_y, hi_y + 1):
-                for q in grid.get((gx, gy), ()):
-                    if q in (a, b, c):
-                        continue
-                    qx, qy = xs[q], ys[q]
-                    if ((bx - ax) * (qy - ay) - (by - ay) * (qx - ax) < -eps
-                            or (cx - bx) * (qy - by) - (cy - by) * (qx - bx) < -eps
-                            or (ax - cx) * (qy - cy) - (ay - cy) * (qx - cx) < -eps):
-                        continue
-                    if (max(abs(qx - ax), abs(qy - ay)) <= tol_len
-                            or max(abs(qx - bx), abs(qy - by)) <= tol_len
-                            or max(abs(qx - cx), abs(qy - cy)) <= tol_len):
-                        continue  # coincides with a corner (a seam)
-                    return False
-        return True
-
-    def remove(b):
-        a, c = prv[b], nxt[b]
-        nxt[a], prv[c] = c, a
-        if b in reflex:
-            reflex.discard(b)
-            grid[cell(b)].discard(b)
-        unreflex(a)
-        unreflex(c)
-        return a, c
-
-    out: list[int] = []
-    stuck = False
-    count = m
-    cur = ring[0]
-    since = 0  # vertices visited since the last clip
-    while count > 3:
-        a, c = prv[cur], nxt[cur]
-        cr = cross(a, cur, c)
-        if abs(cr) <= tol_area:
-            remove(cur)  # collinear vertex or spike: no area
-            count -= 1
-            cur, since = a, 0
-            continue
-        if cr > 0 and empty(a, cur, c):
-            out += [a, cur, c]
-            remove(cur)
-            count -= 1
-            cur, since = c, 0
-            continue
-        cur = c
-        since += 1
-        if since > count:  # a whole turn without an ear: self-intersecting outline
-            stuck = True
-            best = max(_ring_of(nxt, cur, count), key=lambda i: cross(prv[i], i, nxt[i]))
-            if cross(prv[best], best, nxt[best]) > 0:
-                out += [prv[best], best, nxt[best]]
-            cur = remove(best)[1]
-            count -= 1
-            since = 0
-    a = cur
-    b, c = nxt[a], nxt[nxt[a]]
-    if cross(a, b, c) > tol_area:
-        out += [a, b, c]
-    return out, stuck
-
-
-def _ring_of(nxt: dict, start: int, count: int) -> list[int]:
-    out, i = [], start
-    for _ in range(count):
-        out.append(i)
-        i = nxt[i]
-    return out
-
-
-def _ear_is_empty(
-    pts: np.ndarray, reflex: np.ndarray, ia: int, ib: int, ic: int, tol: float, slack=0.0
-) -> bool:
-    """True when no vertex (other than ones coinciding with the corners) blocks the ear.
-
-    A vertex blocks when it lies strictly inside, or on the boundary while reflex (a reflex
-    vertex touching the ear has its notch inside the ear). With ``slack`` > 0 only vertices
-    deeper inside than slack block.
-    """
-    a, b, c = pts[ia], pts[ib], pts[ic]
-    q = pts
-    coincide = (
-        (np.max(np.abs(q - a), axis=1) <= tol)
-        | (np.max(np.abs(q - b), axis=1) <= tol)
-        | (np.max(np.abs(q - c), axis=1) <= tol)
-    )
-
-    def side(o, e):
-        return (e[0] - o[0]) * (q[:, 1] - o[1]) - (e[1] - o[1]) * (q[:, 0] - o[0])
-
-    s1 = side(a, b)
-    s2 = side(b, c)
-    s3 = side(c, a)
-    scale = max(float(np.max(np.abs(pts))), tol)
-    eps = 1e-12 * scale * scale
-    if slack > 0:
-        # side values are edge length x distance: compare distances with the slack
-        l1, l2, l3 = np.linalg.norm(b - a), np.linalg.norm(c - b), np.linalg.norm(a - c)
-        inside = (s1 > slack * l1) & (s2 > slack * l2) & (s3 > slack * l3)
-        far = (np.max(np.abs(q - a), axis=1) > slack) & (np.max(np.abs(q - b), axis=1) > slack)
-        far &= np.max(np.abs(q - c), axis=1) > slack
-        return not bool(np.any(inside & far))
-    inside = (s1 > eps) & (s2 > eps) & (s3 > eps)
-    touching = (s1 >= -eps) & (s2 >= -eps) & (s3 >= -eps) & reflex
-    return not bool(np.any((inside | touching) & ~coincide))
 
 
 def convex_fan(v: np.ndarray):
