@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from daylum.cal.builtins import Builtin
+from daylum.cal.emit import binop, fold, fresh, is_fresh, negation
 from daylum.cal.lanes import Arg, ConstArg, FuncRef, Lanes, NotConstant, Root
 from daylum.cal.nodes import BinOp, Call, Definition, Neg, Num, Param, Var, walk
 from daylum.cal.runtime import (
@@ -117,14 +118,7 @@ class Compiler:
             if ca is not None:
                 v = -ca
                 return (lambda L, F: v), v
-            if _is_fresh(a):
-                def neg(L, F):
-                    x = a(L, F)
-                    return np.negative(x, out=x) if type(x) is np.ndarray else -x
-            else:
-                def neg(L, F):
-                    return -a(L, F)
-            return _fresh(neg), None
+            return negation(a), None
         if isinstance(n, Param):
             i = n.index
             return (lambda L, F: F[i].value(L)), None
@@ -137,55 +131,11 @@ class Compiler:
     def _binop(self, n: BinOp, file):
         a, ca = self.node(n.left, file)
         b, cb = self.node(n.right, file)
-        op = n.op
         if ca is not None and cb is not None:
             with np.errstate(all="ignore"):
-                v = _apply(op, ca, cb)
+                v = fold(n.op, ca, cb)
             return (lambda L, F: v), v
-        uf = _UFUNC[op]
-        # A fresh temporary (an array made by this sub-expression and held nowhere else) is
-        # overwritten with the result instead of allocating another array.
-        fa, fb = _is_fresh(a), _is_fresh(b)
-        if cb is not None:
-            if op == "^" and cb == 2.0:
-                uf, cb = np.multiply, None
-                if fa:
-                    def f(L, F):
-                        x = a(L, F)
-                        return uf(x, x, out=x) if type(x) is np.ndarray else x * x
-                else:
-                    def f(L, F):
-                        x = a(L, F)
-                        return x * x
-            elif fa:
-                def f(L, F):
-                    x = a(L, F)
-                    return uf(x, cb, out=x) if type(x) is np.ndarray else uf(x, cb)
-            else:
-                def f(L, F):
-                    return uf(a(L, F), cb)
-        elif ca is not None:
-            if fb:
-                def f(L, F):
-                    y = b(L, F)
-                    return uf(ca, y, out=y) if type(y) is np.ndarray else uf(ca, y)
-            else:
-                def f(L, F):
-                    return uf(ca, b(L, F))
-        elif fa:
-            def f(L, F):
-                x = a(L, F)
-                y = b(L, F)
-                return uf(x, y, out=x) if type(x) is np.ndarray else uf(x, y)
-        elif fb:
-            def f(L, F):
-                x = a(L, F)
-                y = b(L, F)
-                return uf(x, y, out=y) if type(y) is np.ndarray else uf(x, y)
-        else:
-            def f(L, F):
-                return uf(a(L, F), b(L, F))
-        return _fresh(f), None
+        return binop(n.op, a, ca, b, cb), None
 
     def _var(self, n: Var, file):
         prog = self.program
@@ -291,7 +241,7 @@ class Compiler:
             return (lambda L, F: v), v
         if len(fns) == 1:
             (a,) = fns
-            if isinstance(f, np.ufunc) and _is_fresh(a):
+            if isinstance(f, np.ufunc) and is_fresh(a):
                 def call1(L, F):
                     x = a(L, F)
                     return f(x, out=x) if type(x) is np.ndarray else f(x)
@@ -299,14 +249,14 @@ class Compiler:
                 def call1(L, F):
                     return f(a(L, F))
             # min/max of one argument return the argument itself: not a fresh array
-            return (call1 if name in ("min", "max") else _fresh(call1)), None
+            return (call1 if name in ("min", "max") else fresh(call1)), None
         if len(fns) == 2:
             a, b = fns
-            return _fresh(lambda L, F: f(a(L, F), b(L, F))), None
+            return fresh(lambda L, F: f(a(L, F), b(L, F))), None
         if len(fns) == 3:
             a, b, c = fns
-            return _fresh(lambda L, F: f(a(L, F), b(L, F), c(L, F))), None
-        return _fresh(lambda L, F: f(*[g(L, F) for g in fns])), None
+            return fresh(lambda L, F: f(a(L, F), b(L, F), c(L, F))), None
+        return fresh(lambda L, F: f(*[g(L, F) for g in fns])), None
 
     def _call_param(self, n: Call, file):
         i, name, line = n.param, n.name, n.line
@@ -393,32 +343,3 @@ def _repeated(body) -> frozenset:
         if isinstance(n, (Call, BinOp)):
             where.setdefault(s, []).append(id(n))
     return frozenset(i for group in where.values() if len(group) > 1 for i in group)
-
-
-_UFUNC = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide, "^": np.power}
-
-
-def _fresh(fn):
-    """Mark ``fn`` as returning a new array (or a scalar) that nothing else holds."""
-    fn.fresh = True
-    return fn
-
-
-def _is_fresh(fn) -> bool:
-    return getattr(fn, "fresh", False)
-
-
-def _apply(op, a, b):
-    if op == "+":
-        return a + b
-    if op == "-":
-        return a - b
-    if op == "*":
-        return a * b
-    if op == "/":
-        return a / b
-    return a ** b
-
-
-def _sq(x):
-    return x * x
