@@ -46,6 +46,7 @@ class BoxSet:
         self.plo, self.phi = self.lo - pad, self.hi + pad
         self._scene = None
         if k > (DENSE_LIMIT if dense_limit is None else dense_limit):
+            # deferred: embreex (native Embree) loads only for a broad phase of many boxes
             from embreex import mesh_construction, rtcore_scene
 
             bits = np.arange(8)

@@ -40,6 +40,7 @@ class TriangleSet:
         normals: np.ndarray | None = None,
         vertex_normals: np.ndarray | None = None,
     ):
+        # deferred: embreex (native Embree) loads only when a scene has triangles
         from embreex import mesh_construction, rtcore_scene
 
         tris = np.asarray(tris, dtype=np.float64)

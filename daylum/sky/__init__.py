@@ -12,16 +12,7 @@ Public entry points (see docs/sky.md):
 
 from __future__ import annotations
 
+from daylum.sky.checks import sky_warnings
+from daylum.sky.daylight import daylight_factor_sky
 
-def sky_warnings(scene) -> list[str]:
-    """Warnings about a scene's sky; see :func:`daylum.sky.checks.sky_warnings`."""
-    from daylum.sky.checks import sky_warnings as _sw
-
-    return _sw(scene)
-
-
-def daylight_factor_sky(*args, **kwargs):
-    """CIE overcast sky for daylight factors: :func:`daylum.sky.daylight.daylight_factor_sky`."""
-    from daylum.sky.daylight import daylight_factor_sky as _df
-
-    return _df(*args, **kwargs)
+__all__ = ["daylight_factor_sky", "sky_warnings"]

@@ -7,8 +7,13 @@ integral over the hemisphere is exactly E_out = 7 pi Lz / 9, so no outside senso
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
 
 from daylum.errors import UsageError
 
@@ -93,10 +98,8 @@ def daylight_factor_scene(paths, *, allow_exec: bool = False, search_path=None,
     sky, ground glow and sun) is left out, and each one left out is named in ``notes`` (for the
     command to print). Emitting geometry (luminaires) is kept, and a note says it adds to E_in.
     """
-    import dataclasses
-    import tempfile
-    from pathlib import Path
-
+    # deferred: an upward import (the scene loader runs sky.generators, so sky sits below
+    # scene); this scene-loading step belongs with the drivers, not in sky/
     import daylum.scene
 
     df = daylight_factor_sky(outside_lux, ground_reflectance)
@@ -127,8 +130,6 @@ def daylight_factor_scene(paths, *, allow_exec: bool = False, search_path=None,
 
 def daylight_factor_summary(df_percent, df_stderr, seconds: float, outside_lux: float) -> str:
     """One line: sensors, mean/min/max DF %, uniformity, rms relative error, time."""
-    import numpy as np
-
     n = len(df_percent)
     mean = float(np.mean(df_percent)) if n else 0.0
     lo = float(np.min(df_percent)) if n else 0.0

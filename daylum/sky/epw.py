@@ -16,6 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from daylum.errors import DataError
+from daylum.sky.gendaylit import DEFAULT_DEW_POINT, GendaylitOptions
+from daylum.sky.options import When
 
 # 0-based field positions in a data line
 F_YEAR, F_MONTH, F_DAY, F_HOUR, F_MINUTE = 0, 1, 2, 3, 4
@@ -193,9 +195,6 @@ def epw_sky_options(weather: Weather, n: int, *, algorithm: str = "noaa", output
                     ground_reflectance: float | None = None, dosun: bool = True):
     """gendaylit options for the n-th hour of a weather file (``-W`` direct normal and diffuse
     horizontal irradiance at mid-hour, the file's dew point and albedo)."""
-    from daylum.sky.gendaylit import DEFAULT_DEW_POINT, GendaylitOptions
-    from daylum.sky.options import When
-
     h = weather.hour(n)
     if h.direct_normal is None or h.diffuse_horizontal is None:
         raise DataError("direct normal or diffuse horizontal radiation is missing (9999) in "

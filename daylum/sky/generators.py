@@ -10,12 +10,12 @@ from __future__ import annotations
 from pathlib import Path
 
 from daylum.errors import SceneError, UsageError
+from daylum.sky.gendaylit import gendaylit_text
+from daylum.sky.gensky import gensky_text
 
 
 def gensky(argv: list[str], cwd: Path | None = None) -> str:
     """Scene text of ``gensky ARGV`` (CIE clear, overcast, uniform, intermediate skies)."""
-    from daylum.sky.gensky import gensky_text
-
     try:
         return gensky_text(list(argv))
     except UsageError as e:
@@ -24,8 +24,6 @@ def gensky(argv: list[str], cwd: Path | None = None) -> str:
 
 def gendaylit(argv: list[str], cwd: Path | None = None) -> str:
     """Scene text of ``gendaylit ARGV`` (Perez all-weather sky)."""
-    from daylum.sky.gendaylit import gendaylit_text
-
     try:
         return gendaylit_text(list(argv))
     except UsageError as e:

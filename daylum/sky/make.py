@@ -7,7 +7,10 @@ import math
 from daylum.errors import UsageError
 from daylum.sky import gendaylit as gd
 from daylum.sky import gensky as gs
+from daylum.sky.cie import cie_sky_text, make_cie_sky
+from daylum.sky.epw import epw_sky_options, read_epw
 from daylum.sky.luminance import horizontal_irradiance, perezlum, skybright
+from daylum.sky.options import parse_time
 
 WHITE_EFFICACY = 179.0
 SUN_DISC = 2 * math.pi * (1 - math.cos(math.radians(0.25)))  # sr, 0.5 degree sun
@@ -130,8 +133,6 @@ def perez_sky(args, argv: list[str]) -> tuple[str, list[str]]:
     if len(argv) >= 3 and argv[0] != "-ang" and any(c.isalpha() or c == ":" for c in argv[2]):
         # gendaylit reads only decimal hours (10:30 would be 10); take gensky's time words and
         # pass the equivalent decimal hour (and a time zone's meridian) on
-        from daylum.sky.options import parse_time
-
         hour, solar, mer = parse_time(argv[2], "daylum sky --perez")
         argv = [*argv[:2], ("+" if solar else "") + f"{hour:.10g}", *argv[3:]]
         if mer is not None and "-m" not in argv:
@@ -144,8 +145,6 @@ def perez_sky(args, argv: list[str]) -> tuple[str, list[str]]:
 
 def epw_sky(args) -> tuple[str, list[str]]:
     """The Perez sky of one hour of an EnergyPlus weather file."""
-    from daylum.sky.epw import epw_sky_options, read_epw
-
     if args.hour is None:
         raise UsageError("daylum sky: --epw needs --hour N (1 = first data line of the file)")
     weather = read_epw(args.epw)
@@ -207,8 +206,6 @@ def hour_index(weather, word) -> int:
 
 def cie_sky(args, argv: list[str]) -> tuple[str, list[str]]:
     """A CIE general standard sky at the sun position of a gensky-style command line."""
-    from daylum.sky.cie import cie_sky_text, make_cie_sky
-
     o = gs.parse_gensky(argv, "daylum sky --cie")
     if o.defaults:
         raise UsageError("daylum sky: -defaults is gensky's, not for --cie")
