@@ -158,3 +158,14 @@ def test_occluded_excludes_the_end_point():
     d2 = np.linalg.norm(v2, axis=1)
     assert not g.occluded(o2, v2 / d2[:, None], d2).any()
     assert g.occluded(o2, v2 / d2[:, None], d2 + 0.01).all()
+
+
+def test_every_surface_type_of_the_registry_has_a_build_step():
+    """The build table (type -> step) and the registry's surface types are the same set: a
+    surface type added to the registry without a build step (or the reverse) fails here."""
+    from daylum.geometry.steps import STEPS
+    from daylum.scene.registry import TYPES
+
+    surfaces = {name for name, spec in TYPES.items() if spec.role == "surface"}
+    assert set(STEPS) == surfaces
+    assert [k for k, step in STEPS.items() if step is None] == ["source"]
