@@ -18,6 +18,13 @@ import numpy as np
 from daylum.errors import UsageError
 from daylum.sky import options as opt
 from daylum.sky import perez_model as pm
+from daylum.sky.gendaylit_inputs import (
+    Atmosphere,
+    ErrorSky,
+    from_illuminance,
+    from_irradiance,
+    from_perez,
+)
 from daylum.sky.gensky import CLEAR, INTERMEDIATE, clear_f2, intermediate_f2, norm_poly
 from daylum.sky.sun import DEG, classic_declination, day_of_year, sun_position
 
@@ -131,10 +138,6 @@ class PerezSky:
     warnings: list[str] = field(default_factory=list)
 
 
-class _ErrorSky(Exception):
-    pass
-
-
 def _sunset_hours(lat_deg: float, month: int, day: int) -> tuple[float, float] | None:
     """(sunrise, sunset) in solar hours as gendaylit estimates them, or None if undefined."""
     w = float(np.float32(-math.tan(lat_deg * DEG) * math.tan(classic_declination(
@@ -171,7 +174,7 @@ def compute_gendaylit(o: GendaylitOptions, prog: str = "gendaylit") -> PerezSky:
             if rs is not None and (st < rs[0] or st > rs[1]):
                 warns.append(f"Warning: sun altitude below zero at time step {w.month} {w.day} "
                              f"{w.hour:.2f}, printing error sky")
-                raise _ErrorSky
+                raise ErrorSky
         if not o.cloudy and alt > 87 * DEG:
             warns.append(f"{prog}: warning - sun too close to zenith, reducing altitude to 87 "
                          "degrees")
@@ -179,7 +182,7 @@ def compute_gendaylit(o: GendaylitOptions, prog: str = "gendaylit") -> PerezSky:
         sky.altitude = alt * (180 / math.pi)
         sky.direction = _direction(alt, azi)
         _perez(sky, o, alt, daynumber, warns)
-    except _ErrorSky:
+    except ErrorSky:
         sky.error_sky = True
     return sky
 
@@ -188,92 +191,18 @@ def _direction(alt, azi):
     return (-math.sin(azi) * math.cos(alt), -math.cos(azi) * math.cos(alt), math.sin(alt))
 
 
-class _Atmosphere:
-    """gendaylit's state for one sky: the zenith angle (clamped to 90 degrees the first time the
-    air mass is asked for below the horizon), precipitable water, the eccentricity factor, and
-    its checks of the input values. Warnings go to ``warns``; ``_ErrorSky`` where gendaylit
-    prints its zero sky."""
-
-    def __init__(self, o: GendaylitOptions, alt: float, daynumber: float, warns: list[str]):
-        self.alt = alt
-        self.zen_deg = 90 - alt * (180 / math.pi)
-        self.water = math.exp(0.07 * o.dew_point - 0.075)
-        self.ecc = pm.eccentricity(daynumber)
-        self.warns = warns
-
-    def zrad(self) -> float:
-        return self.zen_deg * DEG
-
-    def mass(self) -> float:
-        if self.zen_deg > 90:
-            self.warns.append("Warning: air mass has reached the maximal value")
-            self.zen_deg = 90.0
-        return pm.air_mass(self.zen_deg)
-
-    @staticmethod
-    def clamp(eps, dl):
-        if eps < pm.CLEARNESS_MIN:
-            eps = pm.CLEARNESS_MIN
-        if eps > pm.CLEARNESS_MAX:
-            eps = pm.CLEARNESS_MAX - 0.001
-        return eps, min(max(dl, pm.BRIGHTNESS_MIN), pm.BRIGHTNESS_MAX)
-
-    def check(self, dn, dh, what, limit):
-        """gendaylit's checks of direct/diffuse values (what: irradiance or illuminance)."""
-        warns = self.warns
-        if dn < 0:
-            warns.append(f"Warning: direct {what} < 0. Using 0.0")
-            dn = 0.0
-        if dh < 0:
-            warns.append(f"Warning: diffuse {what} < 0. Using 0.0")
-            dh = 0.0
-        if dn + dh == 0 and self.alt > 0:
-            warns.append(f"Warning: zero {what} at sun altitude > 0, printing error sky")
-            raise _ErrorSky
-        if dn > limit:
-            warns.append(f"Warning: direct {what} exceeds solar constant")
-            raise _ErrorSky
-        return dn, dh
-
-    def check_irr(self, dn, dh):
-        return self.check(dn, dh, "irradiance", pm.SOLAR_CONSTANT)
-
-    def check_ill(self, dn, dh):
-        return self.check(dn, dh, "illuminance", pm.SOLAR_CONSTANT_LUX)
-
-    def diff_eff(self, eps, dl):
-        if math.isnan(eps):  # no light at all with the sun down: 0/0 clearness
-            return 1.0
-        eps, dl = self.clamp(eps, dl)
-        v = pm.diffuse_efficacy(eps, dl, self.zrad(), self.water)
-        if v is None:
-            self.warns.append(
-                f"Warning: sky clearness (= {eps:.3f}) too high, printing error sky"
-            )
-            raise _ErrorSky
-        return v
-
-    def dir_eff(self, eps, dl):
-        return pm.direct_efficacy(eps, dl, self.zrad(), self.water)
-
-    def from_irradiance(self, dn, dh):
-        dl = dh * self.mass() / (pm.SOLAR_CONSTANT * self.ecc)
-        eps = pm.clearness(dh, dn, self.zrad())
-        return self.clamp(eps, dl)
-
-
 def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, warns) -> None:
     """Fill in the Perez numbers of ``sky``: the input turned into clearness, brightness and
     direct/diffuse irradiance and illuminance, then the sky's coefficients and levels."""
-    at = _Atmosphere(o, alt, daynumber, warns)
+    at = Atmosphere(o.dew_point, alt, daynumber, warns)
     sky.water = at.water
     dn_ill = dh_ill = 0.0
     if o.kind == "P":
-        eps, dl, dn, dh = _from_perez(at, o.values)
+        eps, dl, dn, dh = from_perez(at, o.values)
     elif o.kind == "L":
-        eps, dl, dn, dh, dn_ill, dh_ill = _from_illuminance(at, o.values)
+        eps, dl, dn, dh, dn_ill, dh_ill = from_illuminance(at, o.values)
     else:
-        eps, dl, dn, dh = _from_irradiance(at, sky, o.kind, o.values)
+        eps, dl, dn, dh = from_irradiance(at, o.kind, o.values, sky.comments)
     if o.kind != "L" and o.output in (0, 2):
         dh_ill = dh * at.diff_eff(eps, dl)
         dn_ill = dn * at.dir_eff(eps, dl)
@@ -282,58 +211,7 @@ def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, war
     _levels(sky, o, at, eps, dl, dn, dh, dn_ill, dh_ill)
 
 
-def _from_perez(at: _Atmosphere, vals):
-    """-P: clearness and brightness given; (eps, delta, direct-normal, diffuse) irradiance."""
-    eps, dl = at.clamp(*vals)
-    dh = dl / at.mass() * (pm.SOLAR_CONSTANT * at.ecc)
-    dn = dh * ((eps - 1) * (1 + 1.041 * at.zrad() ** 3))
-    dn, dh = at.check_irr(dn, dh)
-    return eps, dl, dn, dh
-
-
-def _from_illuminance(at: _Atmosphere, vals):
-    """-L: direct-normal and diffuse illuminance given; the irradiances found as gendaylit
-    does, by nine fixed-point steps through the luminous efficacies."""
-    dn_ill, dh_ill = at.check_ill(*vals)
-    dh = dh_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
-    dn = dn_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
-    eps, dl = at.from_irradiance(dn, dh)
-    t1 = t2 = 0.1
-    count = 0
-    while (abs(dh - t1) > 10 or abs(dn - t2) > 10 or True) and count != 9:
-        t1, t2 = dh, dn
-        count += 1
-        dh = dh_ill / at.diff_eff(eps, dl)
-        de = at.dir_eff(eps, dl)
-        dn = 0.0 if de < 0.1 else dn_ill / de
-        eps, dl = at.from_irradiance(dn, dh)
-    eps, dl = at.clamp(eps, dl)
-    return eps, dl, dn, dh, dn_ill, dh_ill
-
-
-def _from_irradiance(at: _Atmosphere, sky: PerezSky, kind: str, vals):
-    """-W (direct-normal, diffuse), -G (direct-horizontal, diffuse) or -E (global, split as
-    Erbs): (eps, delta, direct-normal, diffuse) irradiance."""
-    alt = at.alt
-    if kind == "E":
-        dn, dh, notes = pm.erbs_split(vals[0], alt, at.ecc, at.warns)
-        sky.comments += notes
-    else:
-        dn, dh = vals[0], vals[1]
-        if kind == "G":
-            if alt <= 0:
-                at.warns.append(
-                    "Warning: sun altitude < 0, proceed with irradiance values of zero"
-                )
-                dn = dh = 0.0
-            else:
-                dn = dn / math.sin(alt)
-    dn, dh = at.check_irr(dn, dh)
-    eps, dl = at.from_irradiance(dn, dh)
-    return eps, dl, dn, dh
-
-
-def _levels(sky: PerezSky, o, at: _Atmosphere, eps, dl, dn, dh, dn_ill, dh_ill) -> None:
+def _levels(sky: PerezSky, o, at: Atmosphere, eps, dl, dn, dh, dn_ill, dh_ill) -> None:
     """The Perez coefficients, the diffuse normalisation, the sun's radiance and the ground
     brightness of ``sky`` (in the unit of ``-O``)."""
     alt = at.alt
@@ -365,7 +243,7 @@ def _levels(sky: PerezSky, o, at: _Atmosphere, eps, dl, dn, dh, dn_ill, dh_ill) 
         at.warns.append(
             f"Warning: positive Perez parameter B (= {coef[1]:f}), printing error sky"
         )
-        raise _ErrorSky
+        raise ErrorSky
     sky.coef, sky.diffuse_norm, sky.ground, sky.solar = coef, norm, ground, solar
     sky.target_diffuse = target
     sky.sun_printed = o.dosun
