@@ -10,6 +10,7 @@ uses daylum's own ``daylum/lib/perezlum.cal``.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,6 +18,13 @@ import numpy as np
 from daylum.errors import UsageError
 from daylum.sky import options as opt
 from daylum.sky import perez_model as pm
+from daylum.sky.gendaylit_inputs import (
+    Atmosphere,
+    ErrorSky,
+    from_illuminance,
+    from_irradiance,
+    from_perez,
+)
 from daylum.sky.gensky import CLEAR, INTERMEDIATE, clear_f2, intermediate_f2, norm_poly
 from daylum.sky.sun import DEG, classic_declination, day_of_year, sun_position
 
@@ -130,10 +138,6 @@ class PerezSky:
     warnings: list[str] = field(default_factory=list)
 
 
-class _ErrorSky(Exception):
-    pass
-
-
 def _sunset_hours(lat_deg: float, month: int, day: int) -> tuple[float, float] | None:
     """(sunrise, sunset) in solar hours as gendaylit estimates them, or None if undefined."""
     w = float(np.float32(-math.tan(lat_deg * DEG) * math.tan(classic_declination(
@@ -170,7 +174,7 @@ def compute_gendaylit(o: GendaylitOptions, prog: str = "gendaylit") -> PerezSky:
             if rs is not None and (st < rs[0] or st > rs[1]):
                 warns.append(f"Warning: sun altitude below zero at time step {w.month} {w.day} "
                              f"{w.hour:.2f}, printing error sky")
-                raise _ErrorSky
+                raise ErrorSky
         if not o.cloudy and alt > 87 * DEG:
             warns.append(f"{prog}: warning - sun too close to zenith, reducing altitude to 87 "
                          "degrees")
@@ -178,7 +182,7 @@ def compute_gendaylit(o: GendaylitOptions, prog: str = "gendaylit") -> PerezSky:
         sky.altitude = alt * (180 / math.pi)
         sky.direction = _direction(alt, azi)
         _perez(sky, o, alt, daynumber, warns)
-    except _ErrorSky:
+    except ErrorSky:
         sky.error_sky = True
     return sky
 
@@ -188,108 +192,30 @@ def _direction(alt, azi):
 
 
 def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, warns) -> None:
-    zen_deg = 90 - alt * (180 / math.pi)
-    water = math.exp(0.07 * o.dew_point - 0.075)
-    sky.water = water
-    ecc = pm.eccentricity(daynumber)
-
-    def zrad():
-        return zen_deg * DEG
-
-    def mass():
-        nonlocal zen_deg
-        if zen_deg > 90:
-            warns.append("Warning: air mass has reached the maximal value")
-            zen_deg = 90.0
-        return pm.air_mass(zen_deg)
-
-    def clamp(eps, dl):
-        if eps < pm.CLEARNESS_MIN:
-            eps = pm.CLEARNESS_MIN
-        if eps > pm.CLEARNESS_MAX:
-            eps = pm.CLEARNESS_MAX - 0.001
-        return eps, min(max(dl, pm.BRIGHTNESS_MIN), pm.BRIGHTNESS_MAX)
-
-    def check(dn, dh, what, limit):
-        """gendaylit's checks of direct/diffuse values (what: irradiance or illuminance)."""
-        if dn < 0:
-            warns.append(f"Warning: direct {what} < 0. Using 0.0")
-            dn = 0.0
-        if dh < 0:
-            warns.append(f"Warning: diffuse {what} < 0. Using 0.0")
-            dh = 0.0
-        if dn + dh == 0 and alt > 0:
-            warns.append(f"Warning: zero {what} at sun altitude > 0, printing error sky")
-            raise _ErrorSky
-        if dn > limit:
-            warns.append(f"Warning: direct {what} exceeds solar constant")
-            raise _ErrorSky
-        return dn, dh
-
-    def check_irr(dn, dh):
-        return check(dn, dh, "irradiance", pm.SOLAR_CONSTANT)
-
-    def check_ill(dn, dh):
-        return check(dn, dh, "illuminance", pm.SOLAR_CONSTANT_LUX)
-
-    def diff_eff(eps, dl):
-        if math.isnan(eps):  # no light at all with the sun down: 0/0 clearness
-            return 1.0
-        eps, dl = clamp(eps, dl)
-        v = pm.diffuse_efficacy(eps, dl, zrad(), water)
-        if v is None:
-            warns.append(f"Warning: sky clearness (= {eps:.3f}) too high, printing error sky")
-            raise _ErrorSky
-        return v
-
-    def from_irradiance(dn, dh):
-        dl = dh * mass() / (pm.SOLAR_CONSTANT * ecc)
-        eps = pm.clearness(dh, dn, zrad())
-        return clamp(eps, dl)
-
+    """Fill in the Perez numbers of ``sky``: the input turned into clearness, brightness and
+    direct/diffuse irradiance and illuminance, then the sky's coefficients and levels."""
+    at = Atmosphere(o.dew_point, alt, daynumber, warns)
+    sky.water = at.water
     dn_ill = dh_ill = 0.0
-    kind, vals = o.kind, o.values
-    if kind == "P":
-        eps, dl = clamp(*vals)
-        dh = dl / mass() * (pm.SOLAR_CONSTANT * ecc)
-        dn = dh * ((eps - 1) * (1 + 1.041 * zrad() ** 3))
-        dn, dh = check_irr(dn, dh)
-    elif kind == "L":
-        dn_ill, dh_ill = check_ill(*vals)
-        dh = dh_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
-        dn = dn_ill * pm.SOLAR_CONSTANT / pm.SOLAR_CONSTANT_LUX
-        eps, dl = from_irradiance(dn, dh)
-        t1 = t2 = 0.1
-        count = 0
-        while (abs(dh - t1) > 10 or abs(dn - t2) > 10 or True) and count != 9:
-            t1, t2 = dh, dn
-            count += 1
-            dh = dh_ill / diff_eff(eps, dl)
-            de = pm.direct_efficacy(eps, dl, zrad(), water)
-            dn = 0.0 if de < 0.1 else dn_ill / de
-            eps, dl = from_irradiance(dn, dh)
-        eps, dl = clamp(eps, dl)
+    if o.kind == "P":
+        eps, dl, dn, dh = from_perez(at, o.values)
+    elif o.kind == "L":
+        eps, dl, dn, dh, dn_ill, dh_ill = from_illuminance(at, o.values)
     else:
-        if kind == "E":
-            dn, dh, notes = pm.erbs_split(vals[0], alt, ecc, warns)
-            sky.comments += notes
-        else:
-            dn, dh = vals[0], vals[1]
-            if kind == "G":
-                if alt <= 0:
-                    warns.append("Warning: sun altitude < 0, proceed with irradiance values of "
-                                 "zero")
-                    dn = dh = 0.0
-                else:
-                    dn = dn / math.sin(alt)
-        dn, dh = check_irr(dn, dh)
-        eps, dl = from_irradiance(dn, dh)
-    if kind != "L" and o.output in (0, 2):
-        dh_ill = dh * diff_eff(eps, dl)
-        dn_ill = dn * pm.direct_efficacy(eps, dl, zrad(), water)
-        dn_ill, dh_ill = check_ill(dn_ill, dh_ill)
+        eps, dl, dn, dh = from_irradiance(at, o.kind, o.values, sky.comments)
+    if o.kind != "L" and o.output in (0, 2):
+        dh_ill = dh * at.diff_eff(eps, dl)
+        dn_ill = dn * at.dir_eff(eps, dl)
+        dn_ill, dh_ill = at.check_ill(dn_ill, dh_ill)
     sky.epsilon, sky.delta = eps, dl
-    z = zrad()
+    _levels(sky, o, at, eps, dl, dn, dh, dn_ill, dh_ill)
+
+
+def _levels(sky: PerezSky, o, at: Atmosphere, eps, dl, dn, dh, dn_ill, dh_ill) -> None:
+    """The Perez coefficients, the diffuse normalisation, the sun's radiance and the ground
+    brightness of ``sky`` (in the unit of ``-O``)."""
+    alt = at.alt
+    z = at.zrad()
     coef = pm.coefficients(z, eps, dl)
     integral = pm.patch_integral(coef, z)
     target = (dh_ill / WHITE_EFFICACY, dh, dh_ill)[o.output]
@@ -314,8 +240,10 @@ def _perez(sky: PerezSky, o: GendaylitOptions, alt: float, daynumber: float, war
         ground += 6.8e-5 / math.pi * solar * sky.direction[2]
     ground *= o.ground_reflectance
     if coef[1] > 0:
-        warns.append(f"Warning: positive Perez parameter B (= {coef[1]:f}), printing error sky")
-        raise _ErrorSky
+        at.warns.append(
+            f"Warning: positive Perez parameter B (= {coef[1]:f}), printing error sky"
+        )
+        raise ErrorSky
     sky.coef, sky.diffuse_norm, sky.ground, sky.solar = coef, norm, ground, solar
     sky.target_diffuse = target
     sky.sun_printed = o.dosun
@@ -350,8 +278,6 @@ def format_gendaylit(sky: PerezSky, argv0: str = "gendaylit", calfile: str = "pe
 
 def gendaylit_text(argv: list[str], prog: str = "gendaylit", warn=None) -> str:
     """Scene text for a gendaylit command line; warnings go to ``warn`` (default: stderr)."""
-    import sys
-
     o = parse_gendaylit(argv, prog)
     sky = compute_gendaylit(o, prog)
     if not o.quiet:
