@@ -4,8 +4,9 @@ RESULTS/ holds ``illuminance.npy`` and ``direct_sun.npy`` (float32, hours x sens
 their ``.csv`` when there are at most 2,000 sensors, ``sensors.tsv`` (positions and per-sensor
 metrics), ``metrics.json`` (grid metrics, weather, settings) and ``hours.csv`` (the calendar:
 month, day, mid-hour, DNI, DHI, occupied, daylight hour). With standard errors from the tracer,
-``illuminance_stderr.npy`` too. The folder is written beside its final place and renamed into
-it, so it is complete or absent.
+``illuminance_stderr.npy`` too. With view points (annual glare), ``view_illuminance.npy``,
+``dgp.npy`` (their errors too), ``dgp.csv`` and ``views.tsv``. The folder is written beside
+its final place and renamed into it, so it is complete or absent.
 """
 
 from __future__ import annotations
@@ -52,9 +53,9 @@ def check_output_folder(folder: str | os.PathLike) -> None:
                          "annual results folder; choose another or empty it")
 
 
-def _csv(path: Path, weather, m: np.ndarray) -> None:
+def _csv(path: Path, weather, m: np.ndarray, prefix: str = "s") -> None:
     ns = m.shape[1]
-    head = "month,day,hour," + ",".join(f"s{i}" for i in range(ns))
+    head = "month,day,hour," + ",".join(f"{prefix}{i}" for i in range(ns))
     fmt = ",".join(["%.6g"] * ns)
     zero = ",".join(["0"] * ns)
     with open(path, "w") as f:
@@ -98,12 +99,15 @@ def _sensors_tsv(path: Path, sensors: np.ndarray, metrics, weather) -> None:
 
 
 def write_results(folder, weather, sensors, illuminance, direct_sun, occupied, metrics,
-                  settings: dict, stderr=None) -> Path:
+                  settings: dict, stderr=None, glare=None, view_illuminance=None,
+                  view_stderr=None) -> Path:
     """Write the results folder atomically; returns its path.
 
     sensors : (ns, 6) float, x y z dx dy dz
     illuminance, direct_sun, stderr : (nh, ns) float, lux
     occupied : (nh,) bool; metrics : AnnualMetrics; settings : JSON-ready options
+    glare : AnnualGlare of view points (``daylum.annual.glare``) or None, with
+    view_illuminance and view_stderr (nh, nv) lux, the views' Ev and its standard error
     """
     from daylum.annual.metrics import daylight_hours
 
@@ -121,6 +125,10 @@ def write_results(folder, weather, sensors, illuminance, direct_sun, occupied, m
     if occ.shape != (nh,):
         raise DataError(f"occupancy has {occ.size} hours, the weather {nh}")
     day, _ = daylight_hours(weather)
+    if glare is not None:
+        vshape = (nh, len(glare.views))
+        vill = _matrix("view illuminance", view_illuminance, vshape)
+        vse = None if view_stderr is None else _matrix("view stderr", view_stderr, vshape)
     parent = dest.resolve().parent
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".part", dir=parent))
     try:
@@ -141,6 +149,13 @@ def write_results(folder, weather, sensors, illuminance, direct_sun, occupied, m
                            occ, day):
                 f.write("{},{},{:.3f},{:g},{:g},{:d},{:d}\n".format(*row))
         _sensors_tsv(tmp / "sensors.tsv", sensors, metrics, weather)
+        summary = metrics.summary()
+        if glare is not None:
+            files += _write_views(tmp, weather, glare, vill, vse, metrics)
+            summary["grid"].update(glare.grid)
+            if glare.grid_se is not None and "grid_stderr" in summary:
+                summary["grid_stderr"].update(glare.grid_se)
+            summary["glare"] = glare.summary()
         doc = {"format": FORMAT, "version": VERSION,
                "weather": {"file": os.path.basename(weather.path), "place": weather.place,
                            "latitude": weather.latitude, "longitude_west": weather.longitude,
@@ -150,7 +165,7 @@ def write_results(folder, weather, sensors, illuminance, direct_sun, occupied, m
                "names": {"sDA": f"sDA{metrics.settings.da:g}/{metrics.settings.sda_time:g}%",
                          "ASE": f"ASE{metrics.settings.ase_lux:g},"
                                 f"{metrics.settings.ase_hours:g}"},
-               **metrics.summary(), "settings": settings, "files": sorted(files)}
+               **summary, "settings": settings, "files": sorted(files)}
         (tmp / "metrics.json").write_text(json.dumps(doc, indent=2, default=_plain) + "\n")
         umask = os.umask(0)
         os.umask(umask)
@@ -162,6 +177,43 @@ def write_results(folder, weather, sensors, illuminance, direct_sun, occupied, m
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return dest
+
+
+def _write_views(tmp: Path, weather, glare, ev, ev_se, metrics) -> list[str]:
+    """The views' files of annual glare: Ev, DGPs (and errors), dgp.csv, views.tsv."""
+    from daylum.annual.glare import dgps, dgps_stderr, glare_columns
+
+    files = ["view_illuminance.npy", "dgp.npy", "views.tsv"]
+    np.save(tmp / "view_illuminance.npy", ev)
+    d = np.empty(ev.shape, np.float32)
+    for i in range(0, len(ev), 256):
+        d[i:i + 256] = dgps(ev[i:i + 256])
+    np.save(tmp / "dgp.npy", d)
+    if ev_se is not None:
+        np.save(tmp / "view_illuminance_stderr.npy", ev_se)
+        np.save(tmp / "dgp_stderr.npy", dgps_stderr(ev, ev_se).astype(np.float32))
+        files += ["view_illuminance_stderr.npy", "dgp_stderr.npy"]
+    if ev.shape[1] <= CSV_MAX_SENSORS:
+        _csv(tmp / "dgp.csv", weather, d, prefix="v")
+        files.append("dgp.csv")
+    cols = glare_columns()
+    names = list(POSITION_COLUMNS) + [c for c, _ in cols]
+    units = ["m", "m", "m", "1", "1", "1"] + [u for _, u in cols]
+    table = [glare.views] + [glare.columns[c][:, None] for c, _ in cols]
+    if glare.columns_se is not None:
+        names += [f"{c}_stderr" for c, _ in cols]
+        units += [u for _, u in cols]
+        table += [glare.columns_se[c][:, None] for c, _ in cols]
+    with open(tmp / "views.tsv", "w") as f:
+        f.write("# daylum annual: per-view glare, simplified DGP (docs/annual.md, "
+                "'Annual glare')\n")
+        f.write(f"# weather: {weather.place} ({os.path.basename(weather.path)})\n")
+        f.write(f"# occupied_hours: {metrics.occupied_hours}\n")
+        f.write("# units: " + "\t".join(units) + "\n")
+        f.write("\t".join(names) + "\n")
+        for row in np.hstack(table).tolist():
+            f.write("\t".join(f"{v:.6g}" for v in row) + "\n")
+    return files
 
 
 def _swap_in(tmp: Path, dest: Path) -> None:

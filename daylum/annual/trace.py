@@ -212,7 +212,7 @@ def hourly_array(shape, out_dir=None) -> np.ndarray:
 def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: float = 0.2,
                  sky_mf: int = 4, sun_mf: int = 1, shade_fraction: float = 0.02,
                  shade_lux: float = 1000.0, progress=None, runners=None, out_dir=None,
-                 **kw) -> AnnualTrace:
+                 rule_sensors: int | None = None, **kw) -> AnnualTrace:
     """Hourly illuminance at sensors (n, 6) for every hour of an AnnualWeather.
 
     scene (and shade) : resolved scenes *with* the basis sky (see :func:`prepare`);
@@ -221,6 +221,7 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
     ``daylum.cluster.dask_runner`` factory bound to the scene as loaded: a cluster worker
     builds the basis sky itself); default this process or a local pool. out_dir : a folder
     for the hourly arrays as memory-mapped .npy files when they are large (``hourly_array``).
+    rule_sensors : only the first this many sensors decide the blinds (default all).
     kw : tracer
     settings (samples, target_error, max_samples, time_limit, seed, workers, bounces).
     """
@@ -271,8 +272,9 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
         raise
     shaded = np.zeros(H, bool)
     if shade is not None:
+        m = n if rule_sensors is None else rule_sensors
         for h in sunny:
-            shaded[h] = np.count_nonzero(direct[h] > shade_lux) > shade_fraction * n
+            shaded[h] = np.count_nonzero(direct[h, :m] > shade_lux) > shade_fraction * m
     illum = hourly_array((H, n), out_dir)
     err = hourly_array((H, n), out_dir)
     samples = np.zeros(n, np.int64)

@@ -34,6 +34,14 @@ Blinds: --shade FILE adds FILE (blinds drawn) to the scene for the hours in whic
 --shade-fraction (default 2 %) of the sensors receive more than --shade-lux (default 1,000 lx)
 of direct sun, as LM-83 does. direct_sun is always without blinds.
 
+Annual glare: --views FILE (x y z dx dy dz per line: the eye and the direction it looks in)
+traces each view as a sensor facing the view direction, so its hourly illuminance is the
+vertical illuminance at the eye Ev, and adds the simplified daylight glare probability
+DGPs = 6.22e-5 Ev + 0.184 (Wienold 2009) of every hour with its standard error, and the EN
+17037 glare classes: DGP 0.35 (high), 0.40 (medium), 0.45 (minimum) exceeded in at most 5 %
+of the occupied hours. DGPs leaves out the contrast of glare sources: hours with the sun's
+disc in front of the eye are counted apart (sun_in_view_hours). Files: dgp.npy, views.tsv.
+
 Output folder (-o RESULTS/, written atomically): illuminance.npy and direct_sun.npy (hours x
 sensors, float32 lux; .csv too for at most 2,000 sensors), sensors.tsv (per-sensor metrics),
 metrics.json (grid metrics with standard errors, the place, the settings).
@@ -42,6 +50,7 @@ examples:
   daylum annual room.rad --points floor.pts --weather site.epw -o results/
   daylum annual office.rad -p office.pts --weather site.wea -o res/ --occupancy 7-19
   daylum annual office.rad -p office.pts --weather site.epw -o res/ --shade blinds.rad
+  daylum annual office.rad -p office.pts --views desks.pts --weather site.epw -o res/
 """
 
 
@@ -60,6 +69,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                           "several as 8-12,13-18)")
     occ.add_argument("--schedule", metavar="FILE",
                      help="occupancy schedule: one 0/1 per hour of the weather file")
+    p.add_argument("--views", metavar="FILE", default=None,
+                   help="view points for annual glare: x y z dx dy dz per line, the eye and "
+                        "the direction it looks in; adds the hourly simplified DGP and the "
+                        "EN 17037 glare classes to the results")
     p.add_argument("--ground-reflectance", type=float, default=0.2, metavar="RHO",
                    help="reflectance of the ground outside (default 0.2, as gendaylit -g)")
     p.add_argument("--shade", metavar="FILE", action="append", default=None,
@@ -73,18 +86,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--ignore-scene-sky", action="store_true",
                    help="leave out the scene's own sky and sun (with a warning) instead of "
                         "stopping")
-    p.add_argument("--samples", "-s", type=int, default=None, metavar="N",
-                   help="paths per sensor for its coefficients (default 1024)")
-    p.add_argument("--target-error", type=float, default=None, metavar="REL",
-                   help="relative standard error of each sensor's illuminance summed over the "
-                        "year to reach (default 0.01; 0: just --samples)")
-    p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
-                   help="start no further sampling passes after this many seconds")
-    p.add_argument("--bounces", "-ab", type=int, default=None, metavar="N",
-                   help="interreflections to follow (default 1000 with Russian roulette)")
-    p.add_argument("--seed", type=int, default=None, help="random seed (default 1)")
-    p.add_argument("--workers", "-w", type=int, default=None, metavar="N",
-                   help="worker processes (default: every core); results do not depend on it")
+    from daylum.commands.options import add_tracing_options
+
+    add_tracing_options(
+        p, samples_help="paths per sensor for its coefficients (default 1024)",
+        target_help="relative standard error of each sensor's illuminance summed over the "
+                    "year to reach (default 0.01; 0: just --samples)",
+        omit=("--cache", "--cache-accuracy", "--direct-only"))  # coefficients: full paths
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
                    help="trace the coefficients on this dask.distributed cluster (default: "
                         "$DAYLUM_SCHEDULER if set; 'local': this machine); the scene files "
@@ -101,8 +109,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--ase", type=float, nargs=2, default=(1000.0, 250.0),
                    metavar=("LUX", "HOURS"), help="ASE direct-sun lux and hours (default "
                                                   "1000 250)")
-    p.add_argument("--allow-exec", action="store_true",
-                   help="allow '!' commands in scene files to run external programs")
     p.add_argument("--quiet", "-q", action="store_true", help="no summary or warnings")
 
 
@@ -144,9 +150,17 @@ def run(args) -> int:
         warns += [w for w in w2 if w not in warns]
     for w in warns:
         say(w)
-    settings = dict(bounces=args.bounces, samples=args.samples, target_error=args.target_error,
-                    time_limit=args.time_limit, seed=args.seed, workers=args.workers)
-    settings = {k: v for k, v in settings.items() if v is not None}
+    from daylum.commands.options import tracing_settings
+
+    settings = tracing_settings(args)
+    views = read_points(args.views) if args.views else None
+    n_sensors = len(sensors)
+    if views is not None:
+        if len(views) == 0:
+            raise UsageError(f"--views {args.views}: the file has no view")
+        import numpy as np
+
+        sensors = np.vstack([sensors, views])  # a view is a sensor facing its direction
     if settings.get("workers") is None and len(sensors) < 16:
         settings["workers"] = 1  # not worth starting processes
     scheduler = args.scheduler if args.scheduler is not None else \
@@ -174,7 +188,7 @@ def run(args) -> int:
                            ground_reflectance=args.ground_reflectance, sky_mf=args.sky_mf,
                            sun_mf=args.sun_mf, shade_fraction=args.shade_fraction,
                            shade_lux=args.shade_lux, progress=progress, runners=runners,
-                           out_dir=scratch.name, **settings)
+                           out_dir=scratch.name, rule_sensors=n_sensors, **settings)
     except BaseException:
         scratch.cleanup()
         raise
@@ -182,11 +196,12 @@ def run(args) -> int:
         if bar is not None:
             bar.stop()
     with scratch:
-        return _finish(args, res, weather, sensors, occupied, metric_settings, say)
+        return _finish(args, res, weather, sensors, occupied, metric_settings, say, n_sensors)
 
 
-def _finish(args, res, weather, sensors, occupied, metric_settings, say) -> int:
-    """Metrics, the results folder and the summary line of a finished run."""
+def _finish(args, res, weather, sensors, occupied, metric_settings, say, n) -> int:
+    """Metrics, the results folder and the summary line of a finished run; sensors beyond
+    the first n are the view points of annual glare."""
     import numpy as np
 
     from daylum.annual.metrics import annual_metrics
@@ -195,20 +210,32 @@ def _finish(args, res, weather, sensors, occupied, metric_settings, say) -> int:
 
     for w in res.warnings:
         say(w)
-    metrics = annual_metrics(res.illuminance, res.direct_sun, occupied, weather,
-                             settings=metric_settings, stderr=res.stderr)
+    ill, sun, se = res.illuminance[:, :n], res.direct_sun[:, :n], \
+        None if res.stderr is None else res.stderr[:, :n]
+    metrics = annual_metrics(ill, sun, occupied, weather, settings=metric_settings, stderr=se)
+    glare, views = None, {}
+    if len(sensors) > n:
+        from daylum.annual.glare import annual_glare
+
+        vse = None if res.stderr is None else res.stderr[:, n:]
+        glare = annual_glare(res.illuminance[:, n:], res.direct_sun[:, n:], occupied,
+                             sensors[n:], stderr=vse)
+        views = dict(glare=glare, view_illuminance=res.illuminance[:, n:], view_stderr=vse)
     info = dict(res.settings)
     info.update(scene=list(args.scene), shade=args.shade, weather=args.weather,
                 occupancy=None if args.schedule else (args.occupancy or DEFAULT_OCCUPANCY),
-                schedule=args.schedule, shaded_hours=int(np.count_nonzero(res.shaded)),
+                schedule=args.schedule, views=args.views,
+                shaded_hours=int(np.count_nonzero(res.shaded)),
                 seconds=round(res.seconds, 3),
                 samples_per_sensor=[int(res.samples.min()), int(res.samples.max())])
-    write_results(args.output, weather, sensors, res.illuminance, res.direct_sun, occupied,
-                  metrics, info, stderr=res.stderr)
+    write_results(args.output, weather, sensors[:n], ill, sun, occupied, metrics, info,
+                  stderr=se, **views)
     if not args.quiet:
         g = metrics.grid
         parts = [f"{k} {v:.1f}" for k, v in g.items() if isinstance(v, (int, float))][:4]
-        print(f"daylum annual: {len(sensors)} sensors x {len(weather.month)} hours in "
+        if glare is not None:
+            parts.append(f"{len(sensors) - n} views, glare class {glare.level}")
+        print(f"daylum annual: {n} sensors x {len(weather.month)} hours in "
               f"{res.seconds:.1f} s; " + ", ".join(parts) + f"; written to {args.output}",
               file=sys.stderr)
     return 0

@@ -65,10 +65,13 @@ class _Hint(argparse.Action):
 
 
 def add_tracing_options(p: argparse.ArgumentParser, *, samples_help: str,
-                        target_help: str, cache_help: str) -> None:
+                        target_help: str, cache_help: str = "",
+                        omit: tuple[str, ...] = ()) -> None:
     """Add the tracer's options to a command's parser (the same names and meanings in every
-    command; the defaults are the command's, left to ``daylum.trace.settings`` when None)."""
-    g = p.add_argument_group("tracing (the same in every command that traces)")
+    command; the defaults are the command's, left to ``daylum.trace.settings`` when None).
+    omit : long names (e.g. "--cache") a command leaves out because they do not apply to it;
+    ``tracing_settings`` leaves them at the tracer's defaults."""
+    g = _Omitting(p.add_argument_group("tracing (the same in every command that traces)"), omit)
     g.add_argument("--bounces", "-ab", type=int, default=None, metavar="N",
                    help="diffuse and glossy interreflections to follow (default 1000 with "
                         "Russian roulette: in effect unlimited; rtrace users often compare "
@@ -96,12 +99,24 @@ def add_tracing_options(p: argparse.ArgumentParser, *, samples_help: str,
             p.add_argument(opt, nargs="?", action=_Hint, help=argparse.SUPPRESS)
 
 
+class _Omitting:
+    """An argument group that skips the options a command leaves out."""
+
+    def __init__(self, group, omit):
+        self.group, self.omit = group, set(omit)
+
+    def add_argument(self, *names, **kw):
+        if not self.omit.intersection(names):
+            self.group.add_argument(*names, **kw)
+
+
 def tracing_settings(args) -> dict:
     """The tracer's keyword settings from parsed options (None: the tracer's default)."""
+    get = lambda name: getattr(args, name, None)  # noqa: E731 (omitted options are absent)
     settings = dict(bounces=args.bounces, samples=args.samples, target_error=args.target_error,
                     time_limit=args.time_limit, seed=args.seed, workers=args.workers,
-                    direct_only=args.direct_only or None, cache=args.cache,
-                    cache_accuracy=args.cache_accuracy)
+                    direct_only=get("direct_only") or None, cache=get("cache"),
+                    cache_accuracy=get("cache_accuracy"))
     return {k: v for k, v in settings.items() if v is not None}
 
 

@@ -66,21 +66,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-pictures", action="store_true", help="leave out the falsecolour plans")
 
 
-def _params(items: list[str]) -> dict[str, float]:
-    from daylum.errors import UsageError
-
-    out = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        try:
-            if not sep or not name.strip():
-                raise ValueError
-            out[name.strip()] = float(value)
-        except ValueError:
-            raise UsageError(f"--param {item!r}: expected NAME=NUMBER") from None
-    return out
-
-
 def run(args) -> int:
     from daylum.report import annual
 
@@ -95,7 +80,7 @@ def run(args) -> int:
     import numpy as np
 
     from daylum.errors import UsageError
-    from daylum.report.criteria import load_criteria
+    from daylum.report.criteria import load_criteria, parse_params
     from daylum.report.document import draw_picture, grid_report, report_context, write_report
     from daylum.report.verdict import select_targets
     from daylum.viz.gridvalues import load_grid
@@ -112,7 +97,7 @@ def run(args) -> int:
     name, _, target = args.criteria.partition(":")
     if target and args.target and target != args.target:
         raise UsageError(f"--criteria {args.criteria} and --target {args.target} disagree")
-    criteria = load_criteria(name, _params(args.param))
+    criteria = load_criteria(name, parse_params(args.param))
     targets = select_targets(criteria, target or args.target)
     thresholds = ()
     if args.thresholds:

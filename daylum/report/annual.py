@@ -6,6 +6,10 @@ Annual criteria files have the schema of the single-sky ones (docs/report.md) wi
 A rule passes or fails on the figure; it is "marginal" when the figure lies within 2 standard
 errors of its limit (the errors metrics.json carries when the tracer gave them). The targets
 with a ``level`` are the points or levels; the best one passed is reported.
+
+Annual glare figures (``glare_high_exceedance`` ...: the worst view's % of occupied hours above
+the class's DGP limit) exist only when the study had view points (``daylum annual --views``);
+without them a rule on such a figure is "not assessed", and so is its target.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from daylum.report.criteria import (
     _unknown,
     criteria_table,
     find_criteria,
+    parse_params,
     read_targets,
 )
 
@@ -112,6 +117,16 @@ def judge_rule(rule: Rule, value: float, stderr: float | None) -> dict:
             "explanation": why}
 
 
+NOT_ASSESSED = "not assessed"
+
+
+def _not_assessed(rule: Rule) -> dict:
+    return {"rule": rule.text, "ref": rule.ref, "figure": rule.figure, "op": rule.op,
+            "limit": rule.value, "value": None, "stderr": None, "verdict": NOT_ASSESSED,
+            "explanation": "the study has no view points (daylum annual --views VIEWS.pts "
+                           "gives the annual glare figures)"}
+
+
 def judge_results(metrics: dict, targets: list[Target], where: str) -> list[AnnualVerdict]:
     grid = metrics.get("grid", {})
     se = metrics.get("grid_stderr") or {}
@@ -119,13 +134,18 @@ def judge_results(metrics: dict, targets: list[Target], where: str) -> list[Annu
     for t in targets:
         rules = []
         for r in t.rules:
+            if r.figure not in grid and r.figure.startswith("glare_") and \
+                    "glare" not in metrics:
+                rules.append(_not_assessed(r))
+                continue
             if r.figure not in grid:
                 raise DataError(f"criteria figure {r.figure!r} is not in metrics.json (it has "
                                 f"{', '.join(grid)})", where)
             rules.append(judge_rule(r, float(grid[r.figure]),
                                     None if r.figure not in se else float(se[r.figure])))
         kinds = {r["verdict"] for r in rules}
-        verdict = "fail" if "fail" in kinds else "marginal" if "marginal" in kinds else "pass"
+        verdict = "fail" if "fail" in kinds else "marginal" if "marginal" in kinds else \
+            NOT_ASSESSED if kinds == {NOT_ASSESSED} else "pass"
         out.append(AnnualVerdict(t, tuple(rules), verdict))
     return out
 
@@ -161,6 +181,24 @@ class AnnualReport:
 def _best(verdicts: list[AnnualVerdict]) -> str | None:
     passed = [v for v in verdicts if v.verdict == "pass" and v.target.level is not None]
     return max(passed, key=lambda v: v.target.level).target.id if passed else None
+
+
+def _glare_notes(rep: AnnualReport, glare: dict | None) -> None:
+    """What the annual glare figures mean and where the simplified DGP is out of its depth."""
+    if not glare:
+        return
+    rep.notes.append(
+        f"annual glare at {glare['views']} view points: simplified DGP from the vertical "
+        f"illuminance at the eye ({glare['formula']}); a class is reached when its DGP limit "
+        f"is exceeded in at most {glare['exceedance_limit_percent']:g} % of the "
+        f"{glare['occupied_hours']} occupied hours at every view; class reached: "
+        f"{glare['level']}")
+    sun = [h for h in glare.get("sun_in_view_hours", []) if h > 0]
+    if sun:
+        rep.notes.append(
+            f"{len(sun)} of the views see the sun's disc in up to {max(sun)} occupied hours: "
+            "the simplified DGP leaves out the contrast of glare sources and underestimates "
+            "glare in those hours (evaluate them with daylum glare on a fisheye)")
 
 
 def _pictures(rep: AnnualReport, results, scene: list[str] | None) -> None:
@@ -204,7 +242,6 @@ def run(args) -> int:
     import sys
 
     from daylum.annual.output import read_results
-    from daylum.commands.report import _params
     from daylum.report.document import write_report
     from daylum.report.verdict import select_targets
 
@@ -219,7 +256,7 @@ def run(args) -> int:
         if not is_annual_results(r):
             raise UsageError(f"{r}: criteria {name} are for the results folder of "
                              "'daylum annual' (with metrics.json)")
-    criteria = load_annual_criteria(name, _params(args.param))
+    criteria = load_annual_criteria(name, parse_params(args.param))
     targets = select_targets(criteria, target or args.target)
     reports = []
     for folder in args.results:
@@ -234,6 +271,7 @@ def run(args) -> int:
         if m.get("sensor_weighting") == "equal":
             rep.notes.append("every sensor counts for the same area (the grid's own spacing "
                              "is taken as uniform)")
+        _glare_notes(rep, m.get("glare"))
         if not args.no_pictures:
             _pictures(rep, res, args.scene)
         reports.append(rep)
@@ -259,7 +297,9 @@ def run(args) -> int:
     for rep in reports:
         g = rep.metrics.get("grid", {})
         verdicts = ", ".join(f"{v.target.id}: {v.verdict}" for v in rep.verdicts)
+        glare = rep.metrics.get("glare")
+        cls = f"; glare class: {glare['level']}" if glare else ""
         print(f"{rep.name}: sDA {g.get('sDA', float('nan')):.1f} %, ASE "
-              f"{g.get('ASE', float('nan')):.1f} %; {verdicts}; best: {rep.best or 'none'}",
-              file=sys.stderr)
+              f"{g.get('ASE', float('nan')):.1f} %; {verdicts}; best: {rep.best or 'none'}"
+              f"{cls}", file=sys.stderr)
     return 0

@@ -97,6 +97,20 @@ def find_criteria(name: str) -> Path:
                      "(or give the path of your own .toml/.json file)")
 
 
+def parse_params(items: list[str]) -> dict[str, float]:
+    """``--param NAME=NUMBER`` options as a dict; UsageError on a malformed one."""
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            if not sep or not name.strip():
+                raise ValueError
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise UsageError(f"--param {item!r}: expected NAME=NUMBER") from None
+    return out
+
+
 def _number(v, where: str, file: str, params: dict[str, float]) -> float:
     if isinstance(v, bool):
         raise DataError(f"{where}: expected a number, got {v!r}", file)

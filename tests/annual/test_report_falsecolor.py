@@ -62,7 +62,9 @@ def test_en17037_annual_by_hand(tmp_path, capsys):
     rc = main(["report", str(res), "--criteria", "en17037-annual", "-o",
                str(tmp_path / "en.html"), "--no-pictures"])
     assert rc == 0
-    assert "minimum: pass, medium: fail, high: fail; best: minimum" in capsys.readouterr().err
+    assert ("minimum: pass, medium: fail, high: fail, glare-high: not assessed, glare-medium: "
+            "not assessed, glare-minimum: not assessed; best: minimum\n"
+            in capsys.readouterr().err)  # no view points: no glare figures
     g = json.loads((tmp_path / "en.json").read_text())["grids"][0]
     rules = g["verdicts"][1]["rules"]
     assert rules[0]["value"] == 0 and rules[1]["value"] == 0
