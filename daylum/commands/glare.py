@@ -74,14 +74,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="fisheye size in pixels, N x N (1000)")
     g.add_argument("--picture", metavar="VIEW.hdr", default=None,
                    help="also keep the rendered fisheye in this file")
-    g.add_argument("--samples", type=int, default=None, help="paths per pixel (16)")
-    g.add_argument("--aa", type=int, default=None, help="N x N jittered rays per pixel (2)")
-    g.add_argument("--bounces", type=int, default=None, help="interreflections (-ab)")
-    g.add_argument("--seed", type=int, default=None, help="random seed (1)")
-    g.add_argument("--workers", type=int, default=None, help="processes (0: every core)")
-    g.add_argument("--time-limit", type=float, default=None, help="seconds (0: none)")
-    g.add_argument("--allow-exec", action="store_true",
-                   help="allow '!' commands in the scene to run external programs")
+    g.add_argument("--pixel-rays", "--aa", type=int, default=None, metavar="N", dest="aa",
+                   help="N x N jittered rays per pixel (default 2), as daylum image")
+    from daylum.commands.options import add_tracing_options
+
+    add_tracing_options(
+        p, samples_help="paths per pixel when rendering (default 16), shared between the N x N "
+                        "rays",
+        target_help="relative standard error of pixel luminance to reach when rendering "
+                    "(default: none, just --samples)",
+        cache_help="irradiance cache when rendering (default: on, as daylum image; off traces "
+                   "every path in full)")
 
 
 def _is_picture(path: str) -> bool:
@@ -120,15 +123,10 @@ def _render(args, items):
 
     base = View(type="a", vh=180.0, vv=180.0)
     view = view_from_args(items, base)
+    from daylum.commands.options import tracing_settings
+
     scene = daylum.load(*args.inputs, allow_exec=args.allow_exec)
-    settings = {
-        "samples": args.samples,
-        "bounces": args.bounces,
-        "seed": args.seed,
-        "workers": args.workers,
-        "time_limit": args.time_limit,
-    }
-    settings = {k: v for k, v in settings.items() if v is not None}
+    settings = tracing_settings(args)
     result = render(scene, view, args.size, args.size, aa=args.aa or 2,
                     progress=sys.stderr.isatty(), **settings)
     return view, result.rgb
