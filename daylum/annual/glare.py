@@ -17,10 +17,11 @@ DGP limit (high 0.35, medium 0.40, minimum 0.45) is exceeded in at most 5 % of t
 hours; the space reaches a class when every view does.
 
 Standard errors: the hourly Ev carries the tracer's standard error sigma, so DGPs carries
-6.22e-5 sigma (DGPs is held at 1, as DGP is, above 13,119 lux). The hours of one view are wrong together (the same daylight-coefficient paths),
-so the exceedance is recomputed with Ev moved up and down by one sigma in every hour, as for the
-daylight metrics (``daylum.annual.metrics``): half the difference is its standard error, which
-is half the share of occupied hours whose DGPs lies within one standard error of the limit. A
+6.22e-5 sigma (DGPs is held at 1, as DGP is, above 13,119 lux). The hours of one view are
+wrong together (the same daylight-coefficient paths), so the exceedance is recomputed with Ev
+moved up and down by one sigma in every hour, as for the daylight metrics
+(``daylum.annual.metrics``): half the difference is its standard error, which is half the
+share of occupied hours whose DGPs lies within one standard error of the limit. A
 class is marginal when the exceedance lies within 2 standard errors of 5 %.
 """
 

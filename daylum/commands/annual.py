@@ -155,9 +155,7 @@ def run(args) -> int:
     settings = tracing_settings(args)
     views = read_points(args.views) if args.views else None
     n_sensors = len(sensors)
-    if views is not None:
-        if len(views) == 0:
-            raise UsageError(f"--views {args.views}: the file has no view")
+    if views is not None:  # (an empty file is an error of read_points)
         import numpy as np
 
         sensors = np.vstack([sensors, views])  # a view is a sensor facing its direction
