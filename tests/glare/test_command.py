@@ -95,3 +95,24 @@ def test_render_needs_a_view_point(tmp_path, capsys):
     assert "-vp" in capsys.readouterr().err
     assert main(["glare", str(scene), "-vp", "0", "0", "0", "-vtv"]) == 2
     assert "fisheye" in capsys.readouterr().err
+
+
+def test_rendering_options_are_the_shared_table():
+    """The rendering options are those of daylum image (the shared tracing table): Radiance's
+    names where they mean the same, --aa the old name of --pixel-rays, and the settings reach
+    the tracer as tracing_settings gives them."""
+    import argparse
+
+    from daylum.commands import glare
+    from daylum.commands.options import tracing_settings
+
+    p = argparse.ArgumentParser(prog="daylum glare")
+    glare.add_arguments(p)
+    a = p.parse_args(["room.rad", "-vp", "1", "1", "1", "-ab", "3", "-n", "2", "-s", "8",
+                      "--aa", "1", "-aa", "0.1", "--cache", "off", "--seed", "5"])
+    assert a.aa == 1
+    assert tracing_settings(a) == {"bounces": 3, "workers": 2, "samples": 8, "seed": 5,
+                                   "cache": "off", "cache_accuracy": 0.1}
+    assert p.parse_args(["room.rad", "--pixel-rays", "3"]).aa == 3
+    with pytest.raises(SystemExit):
+        p.parse_args(["room.rad", "-ad", "512"])  # a Radiance option daylum does not use
