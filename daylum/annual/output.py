@@ -248,6 +248,8 @@ class AnnualResults:
     points : (ns, 6) float; metrics : metrics.json as a dict
     illuminance, direct_sun, stderr : (nh, ns) float32 memory maps (stderr None if absent)
     hours : name -> (nh,) array from hours.csv (month, day, hour, dni, dhi, occupied, daylight)
+    views : with view points (annual glare), the views.tsv columns (name -> (nv,) float, as
+    ``columns``) and dgp the (nh, nv) DGPs memory map; else None
     """
 
     folder: str
@@ -259,6 +261,8 @@ class AnnualResults:
     direct_sun: np.ndarray
     stderr: np.ndarray | None
     hours: dict[str, np.ndarray]
+    views: dict[str, np.ndarray] | None = None
+    dgp: np.ndarray | None = None
 
     def column(self, name: str) -> tuple[np.ndarray, np.ndarray | None, str]:
         """(values, standard errors or None, unit) of a sensors.tsv column, by name
@@ -351,8 +355,16 @@ def read_results(folder: str | os.PathLike) -> AnnualResults:
     nh = mats["illuminance"].shape[0]
     if len(hours["month"]) != nh:
         raise DataError(f"hours.csv has {len(hours['month'])} hours, illuminance.npy {nh}", f)
+    views = dgp = None
+    if (d / "views.tsv").is_file():
+        views, _ = read_sensors_tsv(d / "views.tsv")
+        with contextlib.suppress(ValueError, OSError):
+            dgp = np.load(d / "dgp.npy", mmap_mode="r")
+        if dgp is None or dgp.shape != (nh, len(views["x"])):
+            raise DataError(f"dgp.npy is not an ({nh}, {len(views['x'])}) array",
+                            str(d / "dgp.npy"))
     return AnnualResults(f, metrics, columns, units, points, mats["illuminance"],
-                         mats["direct_sun"], mats["illuminance_stderr"], hours)
+                         mats["direct_sun"], mats["illuminance_stderr"], hours, views, dgp)
 
 
 def _read_hours(path: Path) -> dict[str, np.ndarray]:

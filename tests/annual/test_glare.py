@@ -145,8 +145,13 @@ def test_command_end_to_end(tmp_path, capsys):
             if not ln.startswith("#")][0].split("\t")
     assert tsv[:, head.index("DGP>0.35")] == pytest.approx(
         100 * np.count_nonzero(d[occ] > 0.35, axis=0) / occ.sum(), abs=1e-4)
-    sun = np.load(plain / "direct_sun.npy")  # noqa: F841 (the sensors' own, unchanged)
     assert meta["settings"]["views"] == str(views)
+    from daylum.annual.output import read_results
+
+    back = read_results(out)
+    assert np.array_equal(back.dgp, d) and back.views["glare_level"] == pytest.approx(
+        tsv[:, head.index("glare_level")])
+    assert read_results(plain).views is None
 
     rc = main(["report", str(out), "--criteria", "en17037-annual", "-o",
                str(tmp_path / "r.html"), "--no-pictures"])
