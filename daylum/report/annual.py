@@ -298,7 +298,8 @@ def run(args) -> int:
         g = rep.metrics.get("grid", {})
         verdicts = ", ".join(f"{v.target.id}: {v.verdict}" for v in rep.verdicts)
         glare = rep.metrics.get("glare")
-        cls = f"; glare class: {glare['level']}" if glare else ""
+        judged = any(r["figure"].startswith("glare_") for v in rep.verdicts for r in v.rules)
+        cls = f"; glare class: {glare['level']}" if glare and judged else ""
         print(f"{rep.name}: sDA {g.get('sDA', float('nan')):.1f} %, ASE "
               f"{g.get('ASE', float('nan')):.1f} %; {verdicts}; best: {rep.best or 'none'}"
               f"{cls}", file=sys.stderr)
