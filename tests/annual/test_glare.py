@@ -236,3 +236,24 @@ def test_one_hour_against_rtrace(radiance, tmp_path):
         assert np.all(ev_ref > 50)
         tol = DGPS_SLOPE * (4 * se + 0.06 * ev_ref)
         assert np.all(np.abs(dgps(ev) - dgps(ev_ref)) <= tol), (h, ev, ev_ref, se)
+
+
+def test_views_do_not_draw_the_blinds():
+    """LM-83's blinds rule counts the sensors only: a view in full sun (traced as the last
+    sensor, rule_sensors leaving it out) draws no blind over a grid in the shade; counted as
+    a sensor it would."""
+    import daylum.scene
+    from daylum.annual.trace import annual_trace, prepare
+    from tests.annual.test_coefficients import BLIND, _in_sun
+
+    w = weather([(12, 21, 12.5, 700, 60), (12, 21, 12.5, 0, 150)])
+    p, _ = _in_sun(w, 0)
+    shaded_grid = np.array([[2, 3.5, 0.8, 0, 0, 1], [1, 3.5, 0.8, 0, 0, 1]])
+    view = np.array([[*p, 0, 0, 1]])  # the sun's disc on the eye
+    open_, _ = prepare(daylum.scene.load_text(room(), "room.rad"))
+    shut, _ = prepare(daylum.scene.load_text(room() + BLIND, "room.rad"))
+    kw = dict(samples=16, target_error=0, workers=1, shade=shut)
+    res = annual_trace(open_, np.vstack([shaded_grid, view]), w, rule_sensors=2, **kw)
+    assert res.direct_sun[0, 2] > 1000 and not res.shaded.any()
+    both = annual_trace(open_, np.vstack([shaded_grid, view]), w, **kw)
+    assert both.shaded.tolist() == [True, False]  # counted as a sensor it would draw them
