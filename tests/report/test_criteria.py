@@ -96,3 +96,23 @@ def test_bad_json_names_the_line(tmp_path):
     with pytest.raises(DataError) as e:
         load_criteria(str(f))
     assert e.value.line == 3
+
+
+def test_parse_params_and_report_does_not_import_commands():
+    """--param NAME=NUMBER is read in daylum.report (the command layer sits above it: no
+    module of daylum/report imports daylum.commands)."""
+    import ast
+    from pathlib import Path
+
+    import daylum.report
+    from daylum.report.criteria import parse_params
+
+    assert parse_params(["E_T=300", " x =1e3"]) == {"E_T": 300.0, "x": 1000.0}
+    for bad in ("E_T", "=3", "E_T=high"):
+        with pytest.raises(UsageError, match="expected NAME=NUMBER"):
+            parse_params([bad])
+    for f in Path(daylum.report.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(f.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            assert not any(n.startswith("daylum.commands") for n in names), f
