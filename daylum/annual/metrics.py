@@ -29,6 +29,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from daylum.errors import DataError, UsageError
+from daylum.results.weights import sensor_weights
 
 #: EN 17037 levels, Table A.1 (vertical and inclined openings): (name, E_T, E_TM) in lux.
 EN17037_LEVELS = (("minimum", 300.0, 100.0), ("medium", 500.0, 300.0), ("high", 750.0, 500.0))
@@ -96,11 +97,7 @@ def daylight_hours(weather) -> tuple[np.ndarray, str]:
 def sensor_areas(sensors) -> np.ndarray:
     """(ns,) float: the floor area each sensor stands for, m^2 (its Voronoi cell bounded by
     the grid spacing, as ``daylum report`` weighs single-sky grids; docs/report.md)."""
-    from daylum.report.stats import grid_stats
-    from daylum.viz.gridvalues import GridValues
-
-    pts = np.asarray(sensors, dtype=float)
-    return grid_stats(GridValues(np.zeros(len(pts)), None, pts)).weights
+    return sensor_weights(np.asarray(sensors, dtype=float))
 
 
 def _per_sensor(E: np.ndarray, sun: np.ndarray, occ: np.ndarray, day: np.ndarray,

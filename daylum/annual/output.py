@@ -405,7 +405,7 @@ def is_sensors_table(path: str) -> bool:
 def metric_grid(values: str, metric: str):
     """(GridValues of one sensors.tsv column, its unit) for ``daylum falsecolor --metric``;
     ``values`` is the sensors.tsv or the results folder holding it."""
-    from daylum.viz.gridvalues import GridValues
+    from daylum.results.gridvalues import GridValues
 
     p = Path(values)
     if p.is_dir():

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from daylum.errors import DaylumError
+from daylum.scene.meshnames import mesh_file
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,9 +158,7 @@ def symlinks_on(path: str) -> list[tuple[str, str]]:
 def _mesh_file(prim, scene):
     """The mesh file a primitive names, found as daylum.geometry finds it (None if missing)."""
     try:
-        from daylum.geometry.build import _find_file
-
-        return _find_file(prim.sargs[0], prim, scene)
+        return mesh_file(prim.sargs[0], prim, scene)
     except DaylumError:
         return None
 

@@ -187,7 +187,7 @@ def _run_picture(args) -> int:
 
 def _run_map(args) -> int:
     from daylum.errors import UsageError
-    from daylum.viz.gridvalues import load_grid
+    from daylum.results.gridvalues import load_grid
     from daylum.viz.plan_map import MapStyle, render_map
     from daylum.viz.png import write_png
 

@@ -83,7 +83,7 @@ def run(args) -> int:
     from daylum.report.criteria import load_criteria, parse_params
     from daylum.report.document import draw_picture, grid_report, report_context, write_report
     from daylum.report.verdict import select_targets
-    from daylum.viz.gridvalues import load_grid
+    from daylum.results.gridvalues import load_grid
 
     views = tuple(v.strip() for v in args.views.split(",") if v.strip())
     if not views or any(v not in ("plan", "3d") for v in views):

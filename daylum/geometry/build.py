@@ -14,17 +14,13 @@ import numpy as np
 from daylum.geometry import quadrics as q
 from daylum.geometry.geometry import Geometry, InstanceGroup
 from daylum.geometry.steps import FLIP, STEPS, Parts, polygon_batch, prim_error
-from daylum.geometry.steps import mesh_file as _find_file
-from daylum.geometry.steps import mesh_groups as _mesh_groups
-from daylum.geometry.steps import modifier_named as _modifier_named
 from daylum.geometry.surface import GeomSurface, Shape
 from daylum.geometry.triangles import TriangleSet
 
 #: surface types that are not geometry (distant sources are directions, not places)
 NOT_GEOMETRY = tuple(kind for kind, step in STEPS.items() if step is None)
 
-# names other packages import from here (scene/checks.py, cluster/package.py)
-__all__ = ["FLIP", "NOT_GEOMETRY", "build", "_find_file", "_mesh_groups", "_modifier_named"]
+__all__ = ["FLIP", "NOT_GEOMETRY", "build"]
 
 #: built geometries by scene object (a Geometry is never changed after its build)
 _BUILT: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from itertools import chain
-from pathlib import Path
 
 import numpy as np
 
@@ -19,8 +18,8 @@ from daylum.errors import SceneError
 from daylum.geometry.objfile import read_obj
 from daylum.geometry.surface import QUADRIC_SIGN, Shape
 from daylum.geometry.triangulate import TriangulatedBatch, triangulate_batch
-from daylum.rad.search import find_file
 from daylum.rad.transform import Transform
+from daylum.scene.meshnames import mesh_file, modifier_named
 
 #: the kind a negative radius turns a quadric into
 FLIP = {"sphere": "bubble", "bubble": "sphere", "cylinder": "tube", "tube": "cylinder"}
@@ -214,21 +213,6 @@ STEPS = {
 }
 
 
-def modifier_named(scene, name, prim):
-    """The modifier a ``usemtl`` name of a void mesh binds to: the last definition before the
-    mesh in its own file, else the last one in the scene."""
-    same, other = None, None
-    for m in scene.modifiers:
-        if m.prim.id != name:
-            continue
-        if m.prim.file == prim.file:
-            if m.prim.line < prim.line:
-                same = m
-        else:
-            other = m
-    return same if same is not None else other
-
-
 def mesh_groups(s, scene):
     """(usemtl name, triangles (m, 3, 3), uv or None, vertex normals or None) of a mesh."""
     prim = s.prim
@@ -258,11 +242,3 @@ def mesh_groups(s, scene):
         yield g.material, tris, uv, vn
 
 
-def mesh_file(name: str, prim, scene) -> Path:
-    """A file named by a primitive, found the way the scene loader finds it."""
-    first = [] if prim.file.startswith("<") else [Path(prim.file).parent]
-    first += [Path(f).parent for f in getattr(scene, "files", ())]
-    found = find_file(name, first + [Path.cwd()])
-    if found is None:
-        raise prim_error(prim, f"names mesh file {name}, which was not found")
-    return found

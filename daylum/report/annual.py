@@ -206,7 +206,7 @@ def _pictures(rep: AnnualReport, results, scene: list[str] | None) -> None:
     import numpy as np
 
     from daylum.errors import DaylumError
-    from daylum.viz.gridvalues import GridValues
+    from daylum.results.gridvalues import GridValues
     from daylum.viz.palette import Scale, auto_scale
     from daylum.viz.plan_map import MapStyle, render_map
     from daylum.viz.png import encode_png

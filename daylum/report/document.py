@@ -21,7 +21,7 @@ from daylum.report.chart import exceedance_svg
 from daylum.report.criteria import Criteria, Target
 from daylum.report.stats import CombinedStats, GridStats, grid_stats
 from daylum.report.verdict import TargetVerdict, best_level, judge_target
-from daylum.viz.gridvalues import GridValues
+from daylum.results.gridvalues import GridValues
 
 #: Metadata keys shown first, in this order (others follow alphabetically).
 META_ORDER = ("grid", "scene", "sky", "settings", "quantity", "outside_lux", "points",

@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from daylum.viz.gridvalues import GridValues
+from daylum.results.gridvalues import GridValues
+from daylum.results.weights import sensor_weights
 
 #: Figure names, what they mean, and their kind ("value": unit of the grid, "ratio", "share").
 FIGURES = {
@@ -132,21 +133,11 @@ class GridStats:
 
 def grid_stats(grid: GridValues, weights: np.ndarray | None = None, *, replicas: int = 400,
                seed: int = 0) -> GridStats:
-    """GridStats of a grid; weights from the sensor positions (daylum.report.weights), or
+    """GridStats of a grid; weights from the sensor positions (daylum.results.weights), or
     equal weights of 1 m^2 each when the grid has no positions."""
     if weights is None:
         if grid.points is not None and len(grid.values) >= 2:
-            from daylum.report.weights import area_weights, line_weights
-
-            p = grid.points[:, :3] - grid.points[:, :3].mean(axis=0)
-            _, sv, vt = np.linalg.svd(p, full_matrices=False)
-            if len(sv) < 2 or sv[1] <= 1e-9 * max(sv[0], 1e-300) or len(p) < 3:
-                weights = line_weights(p @ vt[0])  # sensors on a line: lengths, m
-            else:
-                from daylum.viz.sensor_surface import plane_frame
-
-                c, _, axes = plane_frame(grid.points[:, :3])
-                weights = area_weights((grid.points[:, :3] - c) @ axes.T)
+            weights = sensor_weights(grid.points)
         else:
             weights = np.ones(len(grid.values))
     return GridStats(np.asarray(grid.values, float), None if grid.stderr is None else

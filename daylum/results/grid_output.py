@@ -1,7 +1,7 @@
 """Grid result tables: lux per line, ``rtrace -I -h``-style RGB, or TSV with errors.
 
 The TSV table is daylum's one results format (read by ``daylum report`` and ``daylum
-falsecolor`` through ``daylum.viz.gridvalues``): ``# key: value`` metadata lines, a column
+falsecolor`` through ``daylum.results.gridvalues``): ``# key: value`` metadata lines, a column
 header line, one row per sensor. Two metadata lines say what the numbers are, for programs:
 ``# quantity: illuminance`` or ``# quantity: daylight_factor``, and ``# unit: lx`` or
 ``# unit: %``; the value columns are named after the quantity (``lux lux_stderr`` or

@@ -14,6 +14,7 @@ import numpy as np
 from daylum.errors import SceneError
 from daylum.scene.geometry_stats import polygon_groups, polygon_quality, surface_bounds
 from daylum.scene.geometry_stats import transformed_bounds as _tb
+from daylum.scene.meshnames import mesh_file, modifier_named, usemtl_names
 from daylum.scene.model import Modifier, Scene, material_of
 
 PER_KIND = 20
@@ -65,18 +66,18 @@ def void_mesh_materials(scene: Scene) -> dict[int, tuple[list, bool]]:
     cached = scene.__dict__.get("_void_mesh_materials")
     if cached is not None:
         return cached
-    from daylum.geometry.build import _mesh_groups, _modifier_named
-
     cached = {}
     for s in scene.surfaces:
         if s.prim.type != "mesh" or s.modifier is not None:
             continue
         try:
-            names = [g[0] for g in _mesh_groups(s, scene)]
+            if not s.prim.sargs:
+                raise SceneError("mesh without a file")
+            names = usemtl_names(mesh_file(s.prim.sargs[0], s.prim, scene))
         except (SceneError, OSError):
             cached[id(s)] = ([], False)
             continue
-        mods = [_modifier_named(scene, n, s.prim) if n else None for n in names]
+        mods = [modifier_named(scene, n, s.prim) if n else None for n in names]
         cached[id(s)] = ([m for m in mods if m is not None],
                          bool(mods) and all(m is not None for m in mods))
     object.__setattr__(scene, "_void_mesh_materials", cached)

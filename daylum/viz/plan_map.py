@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from daylum.errors import UsageError
-from daylum.viz.gridvalues import GridValues
+from daylum.results.gridvalues import GridValues
 from daylum.viz.legend import add_legend
 from daylum.viz.palette import Scale, format_level
 from daylum.viz.scene_mesh import SceneMesh

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from daylum.errors import DataError
+from daylum.results.weights import plane_frame
 
 
 @dataclass(frozen=True)
@@ -42,26 +43,6 @@ class SensorSurface:
         a, b, c = (self.uv[self.faces[:, i]] for i in range(3))
         return 0.5 * np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
                             - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
-
-
-def plane_frame(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(centroid (3,), normal (3,), axes (2, 3)) of the least-squares plane of (n, 3) points."""
-    c = points.mean(axis=0)
-    _, s, vt = np.linalg.svd(points - c, full_matrices=False)
-    if len(s) < 2 or s[1] <= 1e-9 * max(s[0], 1e-300):
-        raise DataError("sensor points lie on a line; cannot draw a surface through them")
-    normal = vt[2] if len(vt) > 2 else np.cross(vt[0], vt[1])
-    # Prefer +z up; for a vertical grid, keep the right-handed frame.
-    if normal[2] < -1e-9 or (abs(normal[2]) <= 1e-9 and normal @ np.array([1.0, 1.0, 0.0]) < 0):
-        normal = -normal
-    if abs(normal[2]) > 0.9:
-        # Horizontal grid: use world x and y so that plans keep their orientation.
-        u = np.array([1.0, 0.0, 0.0]) - normal[0] * normal
-        u /= np.linalg.norm(u)
-    else:
-        u = vt[0]
-    v = np.cross(normal, u)
-    return c, normal / np.linalg.norm(normal), np.stack([u, v])
 
 
 def nearest_spacing(uv: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ import pytest
 from viz.scenes import room_grid, room_points, write_tsv
 
 from daylum.cli import main
-from daylum.viz.gridvalues import GridValues
+from daylum.results.gridvalues import GridValues
 
 
 def test_report_html_and_json(tmp_path, office_tsv, capsys):

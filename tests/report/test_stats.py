@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from daylum.report.stats import GridStats, grid_stats
-from daylum.viz.gridvalues import GridValues
+from daylum.results.gridvalues import GridValues
 
 
 def _stats(values, stderr=None, weights=None, replicas=2000):

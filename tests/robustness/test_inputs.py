@@ -82,7 +82,7 @@ def test_check_warns_of_degenerate_quadrics(tmp_path):
 @pytest.mark.parametrize("name", ["it's.rad", "my room.rad"])
 def test_scene_metadata_quoted_and_read_back(tmp_path, name):
     from daylum.commands.report import _scene_names
-    from daylum.viz.gridvalues import load_grid
+    from daylum.results.gridvalues import load_grid
 
     (tmp_path / name).write_text(ROOM)
     (tmp_path / "s.pts").write_text("0 0 0.8 0 0 1\n1 0 0.8 0 0 1\n0 1 0.8 0 0 1\n")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.viz.gridvalues import GridValues
+from daylum.results.gridvalues import GridValues
 from daylum.viz.scene_mesh import SceneMesh
 
 

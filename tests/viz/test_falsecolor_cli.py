@@ -117,7 +117,7 @@ def test_missing_inputs(tmp_path, capsys):
 def test_commands_do_not_import_pyvista():
     """pyvista is loaded only when a picture is drawn, never by 'import daylum' or --help."""
     code = ("import sys, daylum, daylum.cli, daylum.commands.falsecolor, "
-            "daylum.commands.report, daylum.viz.gridvalues, daylum.report.stats; "
+            "daylum.commands.report, daylum.results.gridvalues, daylum.report.stats; "
             "print('pyvista' in sys.modules or 'vtk' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from daylum.viz.gridvalues import GridValues
+from daylum.results.gridvalues import GridValues
 from daylum.viz.palette import Scale
 from daylum.viz.picture_map import picture_luminance, render_picture_map
 from daylum.viz.plan_map import MapStyle, render_map

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from daylum.report.weights import area_weights
+from daylum.results.weights import area_weights
 
 
 def _cells(xs, ys):

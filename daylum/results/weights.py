@@ -1,7 +1,7 @@
 """Area represented by each sensor of a grid: Voronoi cells bounded by the grid's own spacing.
 
 Method (docs/report.md, "Area weights"): the sensors are put in the plane of the grid
-(daylum.viz.sensor_surface.plane_frame). Each sensor stands for its Voronoi cell (the points
+(``plane_frame``). Each sensor stands for its Voronoi cell (the points
 of the plane nearer to it than to any other sensor), cut to a rectangle centred on the
 sensor of half-widths ``a`` and ``b`` along the grid axes u and v, where ``2a`` is the largest
 u-distance from the sensor to a Delaunay neighbour lying more along u than along v (``2b``
@@ -17,6 +17,8 @@ likewise along v). Consequences:
 from __future__ import annotations
 
 import numpy as np
+
+from daylum.errors import DataError
 
 
 def _clip(poly: np.ndarray, axis: int, bound: float, keep_below: bool) -> np.ndarray:
@@ -106,3 +108,38 @@ def line_weights(t: np.ndarray) -> np.ndarray:
     w = np.empty(len(t))
     w[order] = left + right
     return w
+
+
+def plane_frame(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(centroid (3,), normal (3,), axes (2, 3)) of the least-squares plane of (n, 3) points."""
+    c = points.mean(axis=0)
+    _, s, vt = np.linalg.svd(points - c, full_matrices=False)
+    if len(s) < 2 or s[1] <= 1e-9 * max(s[0], 1e-300):
+        raise DataError("sensor points lie on a line; cannot draw a surface through them")
+    normal = vt[2] if len(vt) > 2 else np.cross(vt[0], vt[1])
+    # Prefer +z up; for a vertical grid, keep the right-handed frame.
+    if normal[2] < -1e-9 or (abs(normal[2]) <= 1e-9 and normal @ np.array([1.0, 1.0, 0.0]) < 0):
+        normal = -normal
+    if abs(normal[2]) > 0.9:
+        # Horizontal grid: use world x and y so that plans keep their orientation.
+        u = np.array([1.0, 0.0, 0.0]) - normal[0] * normal
+        u /= np.linalg.norm(u)
+    else:
+        u = vt[0]
+    v = np.cross(normal, u)
+    return c, normal / np.linalg.norm(normal), np.stack([u, v])
+
+
+def sensor_weights(points: np.ndarray) -> np.ndarray:
+    """(n,) what each sensor of a grid stands for: its Voronoi cell's area in the grid's
+    plane, m^2, or its share of the line, m, for sensors on a line (1 each for fewer than
+    2 sensors)."""
+    pts = np.asarray(points, float)[:, :3]
+    if len(pts) < 2:
+        return np.ones(len(pts))
+    p = pts - pts.mean(axis=0)
+    _, sv, vt = np.linalg.svd(p, full_matrices=False)
+    if len(sv) < 2 or sv[1] <= 1e-9 * max(sv[0], 1e-300) or len(p) < 3:
+        return line_weights(p @ vt[0])
+    c, _, axes = plane_frame(pts)
+    return area_weights((pts - c) @ axes.T)

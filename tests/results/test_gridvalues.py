@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from daylum.errors import DataError
-from daylum.viz.gridvalues import load_grid, read_points, read_values
+from daylum.results.gridvalues import load_grid, read_points, read_values
 
 
 def test_one_value_per_line_with_points(tmp_path):
