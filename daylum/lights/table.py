@@ -91,7 +91,8 @@ class LightTable:
 def _centre(src: LocalSource) -> np.ndarray:
     sh = src.shape
     if src.kind in ("polygon", "mesh"):
-        return np.average(src.tris.mean(axis=1), axis=0, weights=np.asarray(sh.tri_areas))
+        return np.average(src.sampler.tris.mean(axis=1), axis=0,
+                          weights=np.asarray(sh.tri_areas))
     if sh.p0 is not None:  # cone, cup, cylinder, tube
         return 0.5 * (np.asarray(sh.p0, float) + np.asarray(sh.p1, float))
     return np.asarray(sh.centre, float)

@@ -226,11 +226,12 @@ class VirtualLocal:
 
 def _source_extent(src):
     """Points (k, 3) and a radius that bound a local source (to test which side it is on)."""
-    if getattr(src, "tris", None) is not None:
-        return np.asarray(src.tris, float).reshape(-1, 3), 0.0
-    if getattr(src, "c", None) is not None:
-        return np.asarray(src.c, float)[None], float(getattr(src, "r", 0.0) or
-                                                    getattr(src, "r1", 0.0))
+    sp = src.sampler
+    if getattr(sp, "tris", None) is not None:
+        return np.asarray(sp.tris, float).reshape(-1, 3), 0.0
+    if getattr(sp, "c", None) is not None:
+        return np.asarray(sp.c, float)[None], float(getattr(sp, "r", 0.0) or
+                                                   getattr(sp, "r1", 0.0))
     sh = src.shape
     if getattr(sh, "p0", None) is not None:
         return np.array([sh.p0, sh.p1], float), float(max(sh.r0, sh.r1))

@@ -128,38 +128,13 @@ def _rotation(a, b) -> np.ndarray:
     return np.eye(3) + K + K @ K / (1 + c)
 
 
-def _flat_normal(src):
-    """The front normal (3,) of a flat source (polygon, flat mesh, ring), else None."""
-    if getattr(src, "tris", None) is not None and not src.curved:
-        return np.asarray(src.tri_n[0], float)
-    if src.kind == "ring":
-        return np.asarray(src.n, float)
-    return None
-
-
-def _source_centre(src) -> np.ndarray:
-    """The point of a local source a prism aims at: centre of a sphere, ring or bubble,
-    area-weighted centroid of a polygon or mesh, middle of a cone's axis."""
-    if getattr(src, "tris", None) is not None:
-        tri = np.asarray(src.tris, float)
-        a = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-        c = tri.mean(axis=1)
-        return (c * a[:, None]).sum(axis=0) / a.sum() if a.sum() > 0 else c.mean(axis=0)
-    if getattr(src, "c", None) is not None:
-        return np.asarray(src.c, float)
-    sh = src.shape
-    if getattr(sh, "p0", None) is not None:
-        return 0.5 * (np.asarray(sh.p0, float) + np.asarray(sh.p1, float))
-    return np.asarray(sh.centre, float)
-
-
 def prism_locals(gs, m, prism, i, src, nsurf, frame) -> list[PrismLocal]:
     """Virtual sources of local source i (``src``) through planar prism surface gs (material
     m): one per redirection, none where the centre's coefficient is <= 1e-6 or a direction
     is parallel to the plane."""
     n = np.asarray(gs.normal, float)
     c = _centre(gs)
-    S = _source_centre(src)
+    S = np.asarray(src.sampler.centre(), float)
     d = c - S
     t = float(np.linalg.norm(d))
     if t == 0:
@@ -172,41 +147,14 @@ def prism_locals(gs, m, prism, i, src, nsurf, frame) -> list[PrismLocal]:
         _, e, ok = prism.redirect(k, c[None], rdir[None], n[None], np.array([t]), frame=frame)
         if ok[0] and abs(float(e[0] @ n)) > 1e-6:
             out.append(PrismLocal(gs, m, i, k, S, rdir, e[0], t, nsurf, prism, frame,
-                                  _flat_normal(src)))
+                                  src.sampler.flat_normal()))
     return out
-
-
-def _hits_triangles(o, d, tris):
-    """(n,) bool: rays o, d (n, 3) meet any of the triangles tris (m, 3, 3) ahead."""
-    e1 = tris[:, 1] - tris[:, 0]
-    e2 = tris[:, 2] - tris[:, 0]
-    pv = np.cross(d[:, None, :], e2[None])
-    det = np.einsum("nmk,mk->nm", pv, e1)
-    ok = np.abs(det) > 1e-300
-    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
-    tv = o[:, None, :] - tris[None, :, 0]
-    u = np.einsum("nmk,nmk->nm", tv, pv) * inv
-    qv = np.cross(tv, e1[None])
-    v = np.einsum("nk,nmk->nm", d, qv) * inv
-    t = np.einsum("nmk,mk->nm", qv, e2) * inv
-    return np.any(ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0), axis=1)
 
 
 def source_hit(src, o, d) -> np.ndarray:
     """(n,) bool: rays o, d (n, 3) meet the local source src (sphere, polygon, mesh, ring;
     other shapes: True, the side of the plane alone decides)."""
-    if getattr(src, "tris", None) is not None and len(src.tris) <= 64:
-        return _hits_triangles(o, d, np.asarray(src.tris, float))
-    if src.kind == "sphere" and src.quad is None:
-        oc = src.c - o
-        along = np.einsum("ij,ij->i", oc, d)
-        return (along > 0) & (np.einsum("ij,ij->i", oc, oc) - along ** 2 < src.r ** 2)
-    if src.kind == "ring":
-        dn = d @ src.n
-        t = ((src.c - o) @ src.n) / np.where(np.abs(dn) > 1e-300, dn, 1e-300)
-        rr = np.linalg.norm(o + t[:, None] * d - src.c, axis=1)
-        return (np.abs(dn) > 1e-300) & (t > 0) & (rr >= src.r0) & (rr <= src.r1)
-    return np.ones(len(o), bool)
+    return src.sampler.hits(o, d)
 
 
 def path_tag(ctx, prev, d, key):
