@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from daylum.errors import DaylumError, MultipleErrors, SceneError
-from daylum.rad.primitive import Alias, Primitive, PrimitiveBuilder
+from daylum.rad.primitive import Alias, Primitive, finish
 from daylum.rad.tokens import Incomplete, explain_failure, newlines, positions, scan
 
 Record = Primitive | Alias
@@ -47,9 +47,9 @@ def _parse_piece(piece: str, file: str, first_line: int, out: list, errors: list
         toks = piece.split()
     if not toks:
         return len(piece)
-    raw: list = []
+    built: list = []
     heads: list = []
-    stop = scan(toks, 0, raw, heads, "_" in piece or not piece.isascii())
+    stop = scan(toks, 0, built, heads, "_" in piece or not piece.isascii())
     err = None if stop >= len(toks) else explain_failure(toks, stop)
     carry = partial and isinstance(err, Incomplete)
     if quoted:
@@ -60,13 +60,7 @@ def _parse_piece(piece: str, file: str, first_line: int, out: list, errors: list
     if heads:
         lines = (np.searchsorted(nls, starts[np.asarray(heads, dtype=np.int64)])
                  + first_line).tolist()
-        append = out.append
-        for rec, ln in zip(raw, lines):
-            if len(rec) == 3:
-                append(Alias(rec[0], rec[1], rec[2], file, ln))
-            else:
-                append(PrimitiveBuilder(rec[0], rec[1], rec[2], rec[3], rec[4], rec[5], file,
-                                        ln))
+        finish(built, file, lines, out)
     if err is None:
         return len(piece)
     at = int(starts[stop])

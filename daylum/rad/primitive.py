@@ -41,22 +41,44 @@ class Alias:
 
 
 class PrimitiveBuilder:
-    """Fast construction of Primitive records for the parser (same slots, class swapped).
+    """A Primitive under construction for the parser: every field but the line, mutable.
 
-    ``PrimitiveBuilder(...)`` returns a genuine, frozen :class:`Primitive`; it skips the
-    frozen dataclass ``__init__`` (eight ``object.__setattr__`` calls), which dominated the
-    time of building records for large scenes.
+    :func:`finish` sets the line and turns it into a genuine, frozen :class:`Primitive` (same
+    slots, class swapped). This skips the frozen dataclass ``__init__`` (eight
+    ``object.__setattr__`` calls), which dominated the time of building records for large
+    scenes, and lets the parser find the lines of all headers in one numpy pass afterwards.
     """
 
     __slots__ = Primitive.__slots__
+    record = Primitive
 
-    def __init__(self, modifier, type, id, sargs, iargs, rargs, file, line):  # noqa: A002
+    def __init__(self, modifier, type, id, sargs, iargs, rargs):  # noqa: A002
         self.modifier = modifier
         self.type = type
         self.id = id
         self.sargs = sargs
         self.iargs = iargs
         self.rargs = rargs
-        self.file = file
-        self.line = line
-        self.__class__ = Primitive
+
+
+class AliasBuilder:
+    """An Alias under construction (see :class:`PrimitiveBuilder`)."""
+
+    __slots__ = Alias.__slots__
+    record = Alias
+
+    def __init__(self, modifier, id, reference):  # noqa: A002
+        self.modifier = modifier
+        self.id = id
+        self.reference = reference
+
+
+def finish(built: list, file: str, lines: list[int], out: list) -> None:
+    """Give each builder of ``built`` its file and line and append it to ``out`` as the frozen
+    record it stands for (``lines[i]`` is the line of ``built[i]``)."""
+    append = out.append
+    for rec, line in zip(built, lines):
+        rec.file = file
+        rec.line = line
+        rec.__class__ = rec.record
+        append(rec)

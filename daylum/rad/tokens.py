@@ -15,6 +15,7 @@ import re
 import numpy as np
 
 from daylum.errors import SceneError
+from daylum.rad.primitive import AliasBuilder, PrimitiveBuilder
 from daylum.textfile import plain_number, to_float
 
 _TOKEN = re.compile(r"\S+")
@@ -43,30 +44,45 @@ def newlines(text: str) -> np.ndarray:
     return np.fromiter((m.start() for m in re.finditer("\n", text)), dtype=np.int64)
 
 
-def scan(toks: list[str], i: int, raw: list, heads: list, strict: bool = False) -> int:
-    """Append (mod, type, id, sargs, iargs, rargs) or (mod, id, ref) tuples from token ``i``.
+#: the usual argument counts as written, read by one dict lookup instead of ``int``
+_COUNTS = {str(c): c for c in range(1024)}
 
-    Returns the index of the first token not consumed: ``len(toks)`` when all went well.
-    ``strict``: the text holds ``_`` or non-ASCII characters, so every count and number is
-    checked to be plain (``daylum.textfile.plain_number``; Python's ``int('1_0')`` is 10).
+
+def scan(toks: list[str], i: int, out: list, heads: list, strict: bool = False) -> int:
+    """Append a record per primitive or alias from token ``i``, and its token index to ``heads``.
+
+    The records are :class:`~daylum.rad.primitive.PrimitiveBuilder` and
+    :class:`~daylum.rad.primitive.AliasBuilder` objects without their line, which the caller
+    sets (from ``heads``) with :func:`~daylum.rad.primitive.finish`. Returns the index of the
+    first token not consumed: ``len(toks)`` when all went well. ``strict``: the text holds
+    ``_`` or non-ASCII characters, so every count and number is checked to be plain
+    (``daylum.textfile.plain_number``; Python's ``int('1_0')`` is 10).
     """
     n = len(toks)
-    append = raw.append
+    append = out.append
     head = heads.append
+    # modifier and type words repeat: one string each instead of one per primitive
+    names: dict[str, str] = {}
+    name = names.setdefault
+    counts = _COUNTS
+    count = counts.__getitem__
     try:
         while i < n:
             typ = toks[i + 1]
             if typ == "alias":
                 if i + 3 >= n:
                     return i
-                append((toks[i], toks[i + 2], toks[i + 3]))
+                append(AliasBuilder(name(toks[i], toks[i]), toks[i + 2], toks[i + 3]))
                 head(i)
                 i += 4
                 continue
-            j = i + 4 + int(toks[i + 3])
-            ni = int(toks[j])
+            t = toks[i + 3]
+            j = i + 4 + (count(t) if t in counts else int(t))
+            t = toks[j]
+            ni = count(t) if t in counts else int(t)
             k = j + 1 + ni
-            nr = int(toks[k])
+            t = toks[k]
+            nr = count(t) if t in counts else int(t)
             e = k + 1 + nr
             if e > n or j < i + 4 or ni < 0 or nr < 0:
                 return i
@@ -77,8 +93,9 @@ def scan(toks: list[str], i: int, raw: list, heads: list, strict: bool = False) 
             s = sum(r)
             if s - s != 0 and not all(map(math.isfinite, r)):  # nan/inf: explained below
                 return i
-            append((toks[i], typ, toks[i + 2], tuple(toks[i + 4:j]),
-                    tuple(map(int, toks[j + 1:k])) if ni else (), r))
+            append(PrimitiveBuilder(name(toks[i], toks[i]), name(typ, typ), toks[i + 2],
+                                    tuple(toks[i + 4:j]) if j > i + 4 else (),
+                                    tuple(map(int, toks[j + 1:k])) if ni else (), r))
             head(i)
             i = e
     except (ValueError, IndexError):
