@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import re
+from itertools import repeat
 
 import numpy as np
 
@@ -57,6 +58,9 @@ def scan(toks: list[str], i: int, out: list, heads: list, strict: bool = False) 
     first token not consumed: ``len(toks)`` when all went well. ``strict``: the text holds
     ``_`` or non-ASCII characters, so every count and number is checked to be plain
     (``daylum.textfile.plain_number``; Python's ``int('1_0')`` is 10).
+
+    Runs of primitives with the same argument counts (a mesh's triangles, a room's quads) are
+    read column by column (:func:`_runs`), without the per-primitive loop.
     """
     n = len(toks)
     append = out.append
@@ -66,6 +70,7 @@ def scan(toks: list[str], i: int, out: list, heads: list, strict: bool = False) 
     name = names.setdefault
     counts = _COUNTS
     count = counts.__getitem__
+    size = retry = 0  # tokens of the previous primitive; first token of the next run attempt
     try:
         while i < n:
             typ = toks[i + 1]
@@ -86,6 +91,13 @@ def scan(toks: list[str], i: int, out: list, heads: list, strict: bool = False) 
             e = k + 1 + nr
             if e > n or j < i + 4 or ni < 0 or nr < 0:
                 return i
+            if e - i == size and not strict and i >= retry:
+                got = _runs(toks, i, e - i, (j - i - 4, ni, nr), out, heads, name)
+                if got:
+                    i += got
+                    continue
+                retry = i + 16 * size  # not a run: no new attempt for 16 primitives
+            size = e - i
             if strict and not all(map(plain_number, (toks[i + 3], toks[j], toks[k],
                                                       *toks[j + 1:k], *toks[k + 1:e]))):
                 return i
@@ -101,6 +113,62 @@ def scan(toks: list[str], i: int, out: list, heads: list, strict: bool = False) 
     except (ValueError, IndexError):
         pass
     return i
+
+
+RUN_MIN, RUN_MAX = 16, 4096  # primitives read as one block, at least / at most
+
+
+def _runs(toks: list[str], i: int, size: int, counts: tuple[int, int, int], out: list,
+          heads: list, name) -> int:
+    """Read blocks of primitives of ``size`` tokens with the argument ``counts`` of the one at
+    ``i``; return the tokens read (0: not even RUN_MIN such primitives, or one of them is not
+    plain: the primitive loop reads them one by one and finds the exact problem)."""
+    n = len(toks)
+    start = i
+    m = RUN_MIN
+    while True:
+        m = min(m, (n - i) // size)
+        if m < RUN_MIN or not _block(toks, i, size, m, counts, out, name):
+            if m > RUN_MIN:
+                m //= 4
+                continue
+            break
+        heads.extend(range(i, i + m * size, size))
+        i += m * size
+        m = min(2 * m, RUN_MAX)
+    return i - start
+
+
+def _block(toks: list[str], i: int, size: int, m: int, counts: tuple[int, int, int],
+           out: list, name) -> bool:
+    """Append the ``m`` primitives from token ``i`` if all have ``counts`` and read cleanly."""
+    ns, ni, nr = counts
+    stop = i + m * size
+    j = i + 4 + ns
+    k = j + 1 + ni
+    for at in (i + 3, j, k):
+        col = toks[at:stop:size]
+        if col.count(col[0]) != m:
+            return False
+    types = toks[i + 1:stop:size]
+    if "alias" in types:
+        return False
+    try:
+        cols = [list(map(float, toks[a:stop:size])) for a in range(k + 1, k + 1 + nr)]
+        icols = [list(map(int, toks[a:stop:size])) for a in range(j + 1, k)]
+    except ValueError:
+        return False
+    for c in cols:
+        s = sum(c)
+        if s - s != 0 and not all(map(math.isfinite, c)):
+            return False
+    rargs = zip(*cols) if nr else repeat((), m)
+    iargs = zip(*icols) if ni else repeat((), m)
+    sargs = zip(*[toks[a:stop:size] for a in range(i + 4, j)]) if ns else repeat((), m)
+    mods = toks[i:stop:size]
+    out.extend(map(PrimitiveBuilder, map(name, mods, mods), map(name, types, types),
+                   toks[i + 2:stop:size], sargs, iargs, rargs))
+    return True
 
 
 _WORD = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
