@@ -24,14 +24,23 @@ DAYLUM_ONLY_SOURCES = frozenset(("cone", "cup", "tube"))
 
 
 def polygons_by_count(scene: Scene):
-    """Polygon groups of the scene's own surfaces (cached): n -> (surface indices, (k,n,3))."""
-    cached = scene.__dict__.get("_polygroups")
-    if cached is None:
-        polys = [s for s in scene.surfaces if s.prim.type == "polygon"]
-        raw = polygon_groups([s.prim for s in polys])
-        cached = {n: ([polys[i].index for i in idx], v) for n, (idx, v) in raw.items()}
-        object.__setattr__(scene, "_polygroups", cached)
-    return cached
+    """Polygon groups of the scene's own surfaces: n -> (surface indices, (k, n, 3)).
+
+    Not kept: the vertex arrays would double the memory of a large scene's polygons for as
+    long as the scene lives; :func:`scene_warnings` keeps only their bounds."""
+    polys = [s for s in scene.surfaces if s.prim.type == "polygon"]
+    raw = polygon_groups([s.prim for s in polys])
+    return {n: ([polys[i].index for i in idx], v) for n, (idx, v) in raw.items()}
+
+
+def _polygon_bounds(scene: Scene, groups: dict) -> None:
+    """Keep the bounds of the scene's polygons (lo (3,), hi (3,)) or None, for scene_bounds."""
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for _idx, v in groups.values():
+        lo = np.minimum(lo, v.min(axis=(0, 1)))
+        hi = np.maximum(hi, v.max(axis=(0, 1)))
+    object.__setattr__(scene, "_polygon_bounds", (lo, hi) if groups else None)
 
 
 def used_modifiers(scene: Scene) -> set[int]:
@@ -101,7 +110,9 @@ def scene_warnings(scene: Scene) -> list:
     _capped(out, unused, "modifiers defined but never used", "modifiers")
 
     degenerate, nonplanar = [], []
-    for n, (idx, v) in polygons_by_count(scene).items():
+    groups = polygons_by_count(scene)
+    _polygon_bounds(scene, groups)
+    for n, (idx, v) in groups.items():
         area, dev, size, bad = polygon_quality(v)
         tiny = area <= 1e-12 * np.maximum(size * size, 1e-300)
         if n < 3:
@@ -168,8 +179,11 @@ def scene_bounds(scene: Scene):
     if "_bounds" in scene.__dict__:
         return scene.__dict__["_bounds"]
     others = [s.prim for s in scene.surfaces if s.prim.type != "polygon"]
-    groups = {n: (idx, v) for n, (idx, v) in polygons_by_count(scene).items()}
-    b = surface_bounds(others, groups)
+    if "_polygon_bounds" not in scene.__dict__:
+        _polygon_bounds(scene, polygons_by_count(scene))
+    pb = scene.__dict__["_polygon_bounds"]
+    # the polygons' bounds as one group of one two-vertex "polygon" (lo, hi)
+    b = surface_bounds(others, {} if pb is None else {2: ([], np.stack(pb)[None])})
     lo = np.full(3, np.inf) if b is None else b[0]
     hi = np.full(3, -np.inf) if b is None else b[1]
     for inst in scene.instances:

@@ -16,9 +16,16 @@ from daylum.rad.primitive import Primitive
 
 def polygon_groups(prims: list[Primitive]) -> dict[int, tuple[list[int], np.ndarray]]:
     """Group polygons by vertex count: n -> (indices into ``prims``, (k, n, 3) float64)."""
+    lens = [len(p.rargs) for p in prims]
+    if lens and lens.count(lens[0]) == len(lens):  # one vertex count (a mesh's triangles)
+        n = lens[0] // 3
+        flat = np.fromiter(chain.from_iterable(p.rargs for p in prims), dtype=np.float64,
+                           count=len(prims) * lens[0])
+        return {n: (list(range(len(prims))), flat.reshape(len(prims), lens[0])[:, :3 * n]
+                    .reshape(len(prims), n, 3))}
     by_n: dict[int, list[int]] = defaultdict(list)
-    for i, p in enumerate(prims):
-        by_n[len(p.rargs) // 3].append(i)
+    for i, k in enumerate(lens):
+        by_n[k // 3].append(i)
     out = {}
     for n, idx in by_n.items():
         flat = np.fromiter(chain.from_iterable(prims[i].rargs for i in idx),
@@ -44,7 +51,11 @@ def polygon_quality(v: np.ndarray, rel_tol: float = 1e-5, abs_tol: float = 1e-6)
     nrm[:, 2] = (a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]).sum(axis=1)
     twice = np.sqrt(np.einsum("kj,kj->k", nrm, nrm))
     area = 0.5 * twice
-    size = np.sqrt(((v.max(axis=1) - v.min(axis=1)) ** 2).sum(axis=1))
+    hi, lo = v[:, 0].copy(), v[:, 0].copy()
+    for c in range(1, v.shape[1]):  # numpy's max(axis=1) over a few vertices is 10x slower
+        np.maximum(hi, v[:, c], out=hi)
+        np.minimum(lo, v[:, c], out=lo)
+    size = np.sqrt(((hi - lo) ** 2).sum(axis=1))
     flat = twice > 0
     unit = np.divide(nrm, twice[:, None], out=np.zeros_like(nrm), where=flat[:, None])
     off = np.einsum("kj,kj->k", v.mean(axis=1), unit)
