@@ -31,7 +31,7 @@ class SceneErrors(MultipleErrors, SceneError):
 # As Radiance's word reader: a word that starts with " or ' runs to the matching quote
 # (ies2rad and genglaze write 'void' brightdata 'lum_dist').
 _QUOTED = re.compile(r'"([^"]*)"|\'([^\']*)\'|\S+')
-PIECE = 4 << 20  # characters of primitive text tokenized at a time (bounds memory)
+PIECE = 1 << 20  # characters of primitive text tokenized at a time (bounds memory: ~10 MB)
 
 
 def _parse_piece(piece: str, file: str, first_line: int, out: list, errors: list,
