@@ -23,24 +23,57 @@ SOURCE_SHAPES = frozenset(("polygon", "sphere", "ring", "cylinder", "mesh", "sou
 DAYLUM_ONLY_SOURCES = frozenset(("cone", "cup", "tube"))
 
 
-def polygons_by_count(scene: Scene):
-    """Polygon groups of the scene's own surfaces: n -> (surface indices, (k, n, 3)).
+#: polygons checked at a time (bounds the memory of the vertex arrays and their temporaries)
+CHUNK = 1 << 15
+
+
+def polygons_by_count(scene: Scene, chunk: int | None = None):
+    """Polygon groups of the scene's own surfaces: (n, surface indices, (k, n, 3)) triples,
+    for ``chunk`` polygons at a time (all at once by default), by vertex count in order of
+    first appearance within each chunk.
 
     Not kept: the vertex arrays would double the memory of a large scene's polygons for as
     long as the scene lives; :func:`scene_warnings` keeps only their bounds."""
     polys = [s for s in scene.surfaces if s.prim.type == "polygon"]
-    raw = polygon_groups([s.prim for s in polys])
-    return {n: ([polys[i].index for i in idx], v) for n, (idx, v) in raw.items()}
+    size = chunk or max(len(polys), 1)
+    for a in range(0, len(polys), size):
+        part = polys[a:a + size]
+        for n, (idx, v) in polygon_groups([s.prim for s in part]).items():
+            yield n, [part[i].index for i in idx], v
 
 
-def _polygon_bounds(scene: Scene, groups: dict) -> None:
-    """Keep the bounds of the scene's polygons (lo (3,), hi (3,)) or None, for scene_bounds."""
+def _polygon_warnings(scene: Scene) -> tuple[list, list]:
+    """Degenerate and non-planar polygons, in order of vertex count (by first appearance)
+    then of surface; keeps the polygons' bounds for :func:`scene_bounds`."""
+    degenerate, nonplanar = [], []
+    rank: dict[int, int] = {}
     lo = np.full(3, np.inf)
     hi = np.full(3, -np.inf)
-    for _idx, v in groups.values():
+    for n, idx, v in polygons_by_count(scene, CHUNK):
+        r = rank.setdefault(n, len(rank))
         lo = np.minimum(lo, v.min(axis=(0, 1)))
         hi = np.maximum(hi, v.max(axis=(0, 1)))
-    object.__setattr__(scene, "_polygon_bounds", (lo, hi) if groups else None)
+        area, dev, size, bad = polygon_quality(v)
+        tiny = area <= 1e-12 * np.maximum(size * size, 1e-300)
+        if n < 3:
+            tiny[:] = True
+        for k in np.flatnonzero(tiny):
+            p = scene.surfaces[idx[k]].prim
+            degenerate.append((r, idx[k], SceneError(
+                f"polygon '{p.id}' is degenerate (zero area): it will never be hit",
+                p.file, p.line)))
+        for k in np.flatnonzero(bad & ~tiny):
+            p = scene.surfaces[idx[k]].prim
+            nonplanar.append((r, idx[k], SceneError(
+                f"polygon '{p.id}' is not planar: a vertex is {dev[k]:.3g} off its plane "
+                f"({100 * dev[k] / size[k]:.2g}% of its size)", p.file, p.line)))
+    object.__setattr__(scene, "_polygon_bounds", (lo, hi) if rank else None)
+    return ([e for _, _, e in sorted(degenerate, key=_first2)],
+            [e for _, _, e in sorted(nonplanar, key=_first2)])
+
+
+def _first2(item: tuple) -> tuple:
+    return item[0], item[1]
 
 
 def used_modifiers(scene: Scene) -> set[int]:
@@ -109,23 +142,7 @@ def scene_warnings(scene: Scene) -> list:
               for m in scene.modifiers if id(m) not in used]
     _capped(out, unused, "modifiers defined but never used", "modifiers")
 
-    degenerate, nonplanar = [], []
-    groups = polygons_by_count(scene)
-    _polygon_bounds(scene, groups)
-    for n, (idx, v) in groups.items():
-        area, dev, size, bad = polygon_quality(v)
-        tiny = area <= 1e-12 * np.maximum(size * size, 1e-300)
-        if n < 3:
-            tiny[:] = True
-        for k in np.flatnonzero(tiny):
-            p = scene.surfaces[idx[k]].prim
-            degenerate.append(SceneError(f"polygon '{p.id}' is degenerate (zero area): it "
-                                         "will never be hit", p.file, p.line))
-        for k in np.flatnonzero(bad & ~tiny):
-            p = scene.surfaces[idx[k]].prim
-            nonplanar.append(SceneError(
-                f"polygon '{p.id}' is not planar: a vertex is {dev[k]:.3g} off its plane "
-                f"({100 * dev[k] / size[k]:.2g}% of its size)", p.file, p.line))
+    degenerate, nonplanar = _polygon_warnings(scene)
     _capped(out, degenerate, "degenerate polygons", "geometry")
     _capped(out, nonplanar, "non-planar polygons", "geometry")
 
@@ -180,7 +197,7 @@ def scene_bounds(scene: Scene):
         return scene.__dict__["_bounds"]
     others = [s.prim for s in scene.surfaces if s.prim.type != "polygon"]
     if "_polygon_bounds" not in scene.__dict__:
-        _polygon_bounds(scene, polygons_by_count(scene))
+        _polygon_warnings(scene)
     pb = scene.__dict__["_polygon_bounds"]
     # the polygons' bounds as one group of one two-vertex "polygon" (lo, hi)
     b = surface_bounds(others, {} if pb is None else {2: ([], np.stack(pb)[None])})
