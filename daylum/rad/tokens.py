@@ -1,10 +1,12 @@
-"""The fast inner loop of the scene parser: tokens to primitive tuples, and token positions.
+"""The fast inner loop of the scene parser: tokens to primitive records, and token positions.
 
 Text without comment or command lines is split once (``str.split``); the loop reads the three
 counted argument blocks of each primitive by index arithmetic, converting the real block with
-``map(float, ...)``. On the first problem it stops, and :func:`explain_failure` re-reads that
-one primitive carefully to say exactly what is wrong. Character offsets of tokens (needed only
-for header line numbers) come from numpy over the ASCII bytes.
+``map(float, ...)``, and builds the records itself. Runs of primitives with the same argument
+counts are read column by column instead (:func:`_runs`). On the first problem it stops, and
+:func:`explain_failure` re-reads that one primitive carefully to say exactly what is wrong.
+Character offsets of tokens (needed only for header line numbers) come from numpy over the
+ASCII bytes.
 """
 
 from __future__ import annotations
