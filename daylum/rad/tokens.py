@@ -1,20 +1,24 @@
-"""The fast inner loop of the scene parser: tokens to primitive tuples, and token positions.
+"""The fast inner loop of the scene parser: tokens to primitive records, and token positions.
 
 Text without comment or command lines is split once (``str.split``); the loop reads the three
 counted argument blocks of each primitive by index arithmetic, converting the real block with
-``map(float, ...)``. On the first problem it stops, and :func:`explain_failure` re-reads that
-one primitive carefully to say exactly what is wrong. Character offsets of tokens (needed only
-for header line numbers) come from numpy over the ASCII bytes.
+``map(float, ...)``, and builds the records itself. Runs of primitives with the same argument
+counts are read column by column instead (:func:`_runs`). On the first problem it stops, and
+:func:`explain_failure` re-reads that one primitive carefully to say exactly what is wrong.
+Character offsets of tokens (needed only for header line numbers) come from numpy over the
+ASCII bytes.
 """
 
 from __future__ import annotations
 
 import math
 import re
+from itertools import repeat
 
 import numpy as np
 
 from daylum.errors import SceneError
+from daylum.rad.primitive import AliasBuilder, PrimitiveBuilder
 from daylum.textfile import plain_number, to_float
 
 _TOKEN = re.compile(r"\S+")
@@ -43,33 +47,59 @@ def newlines(text: str) -> np.ndarray:
     return np.fromiter((m.start() for m in re.finditer("\n", text)), dtype=np.int64)
 
 
-def scan(toks: list[str], i: int, raw: list, heads: list, strict: bool = False) -> int:
-    """Append (mod, type, id, sargs, iargs, rargs) or (mod, id, ref) tuples from token ``i``.
+#: the usual argument counts as written, read by one dict lookup instead of ``int``
+_COUNTS = {str(c): c for c in range(1024)}
 
-    Returns the index of the first token not consumed: ``len(toks)`` when all went well.
-    ``strict``: the text holds ``_`` or non-ASCII characters, so every count and number is
-    checked to be plain (``daylum.textfile.plain_number``; Python's ``int('1_0')`` is 10).
+
+def scan(toks: list[str], i: int, out: list, heads: list, strict: bool = False) -> int:
+    """Append a record per primitive or alias from token ``i``, and its token index to ``heads``.
+
+    The records are :class:`~daylum.rad.primitive.PrimitiveBuilder` and
+    :class:`~daylum.rad.primitive.AliasBuilder` objects without their line, which the caller
+    sets (from ``heads``) with :func:`~daylum.rad.primitive.finish`. Returns the index of the
+    first token not consumed: ``len(toks)`` when all went well. ``strict``: the text holds
+    ``_`` or non-ASCII characters, so every count and number is checked to be plain
+    (``daylum.textfile.plain_number``; Python's ``int('1_0')`` is 10).
+
+    Runs of primitives with the same argument counts (a mesh's triangles, a room's quads) are
+    read column by column (:func:`_runs`), without the per-primitive loop.
     """
     n = len(toks)
-    append = raw.append
+    append = out.append
     head = heads.append
+    # modifier and type words repeat: one string each instead of one per primitive
+    names: dict[str, str] = {}
+    name = names.setdefault
+    counts = _COUNTS
+    count = counts.__getitem__
+    size = retry = 0  # tokens of the previous primitive; first token of the next run attempt
     try:
         while i < n:
             typ = toks[i + 1]
             if typ == "alias":
                 if i + 3 >= n:
                     return i
-                append((toks[i], toks[i + 2], toks[i + 3]))
+                append(AliasBuilder(name(toks[i], toks[i]), toks[i + 2], toks[i + 3]))
                 head(i)
                 i += 4
                 continue
-            j = i + 4 + int(toks[i + 3])
-            ni = int(toks[j])
+            t = toks[i + 3]
+            j = i + 4 + (count(t) if t in counts else int(t))
+            t = toks[j]
+            ni = count(t) if t in counts else int(t)
             k = j + 1 + ni
-            nr = int(toks[k])
+            t = toks[k]
+            nr = count(t) if t in counts else int(t)
             e = k + 1 + nr
             if e > n or j < i + 4 or ni < 0 or nr < 0:
                 return i
+            if e - i == size and not strict and i >= retry:
+                got = _runs(toks, i, e - i, (j - i - 4, ni, nr), out, heads, name)
+                if got:
+                    i += got
+                    continue
+                retry = i + 16 * size  # not a run: no new attempt for 16 primitives
+            size = e - i
             if strict and not all(map(plain_number, (toks[i + 3], toks[j], toks[k],
                                                       *toks[j + 1:k], *toks[k + 1:e]))):
                 return i
@@ -77,13 +107,70 @@ def scan(toks: list[str], i: int, raw: list, heads: list, strict: bool = False) 
             s = sum(r)
             if s - s != 0 and not all(map(math.isfinite, r)):  # nan/inf: explained below
                 return i
-            append((toks[i], typ, toks[i + 2], tuple(toks[i + 4:j]),
-                    tuple(map(int, toks[j + 1:k])) if ni else (), r))
+            append(PrimitiveBuilder(name(toks[i], toks[i]), name(typ, typ), toks[i + 2],
+                                    tuple(toks[i + 4:j]) if j > i + 4 else (),
+                                    tuple(map(int, toks[j + 1:k])) if ni else (), r))
             head(i)
             i = e
     except (ValueError, IndexError):
         pass
     return i
+
+
+RUN_MIN, RUN_MAX = 16, 4096  # primitives read as one block, at least / at most
+
+
+def _runs(toks: list[str], i: int, size: int, counts: tuple[int, int, int], out: list,
+          heads: list, name) -> int:
+    """Read blocks of primitives of ``size`` tokens with the argument ``counts`` of the one at
+    ``i``; return the tokens read (0: not even RUN_MIN such primitives, or one of them is not
+    plain: the primitive loop reads them one by one and finds the exact problem)."""
+    n = len(toks)
+    start = i
+    m = RUN_MIN
+    while True:
+        m = min(m, (n - i) // size)
+        if m < RUN_MIN or not _block(toks, i, size, m, counts, out, name):
+            if m > RUN_MIN:
+                m //= 4
+                continue
+            break
+        heads.extend(range(i, i + m * size, size))
+        i += m * size
+        m = min(2 * m, RUN_MAX)
+    return i - start
+
+
+def _block(toks: list[str], i: int, size: int, m: int, counts: tuple[int, int, int],
+           out: list, name) -> bool:
+    """Append the ``m`` primitives from token ``i`` if all have ``counts`` and read cleanly."""
+    ns, ni, nr = counts
+    stop = i + m * size
+    j = i + 4 + ns
+    k = j + 1 + ni
+    for at in (i + 3, j, k):
+        col = toks[at:stop:size]
+        if col.count(col[0]) != m:
+            return False
+    types = toks[i + 1:stop:size]
+    if "alias" in types:
+        return False
+    try:
+        cols = [list(map(float, toks[a:stop:size])) for a in range(k + 1, k + 1 + nr)]
+        icols = [list(map(int, toks[a:stop:size])) for a in range(j + 1, k)]
+    except ValueError:
+        return False
+    for c in cols:
+        s = sum(c)
+        if s - s != 0 and not all(map(math.isfinite, c)):
+            return False
+    rargs = zip(*cols) if nr else repeat((), m)
+    iargs = zip(*icols) if ni else repeat((), m)
+    sargs = zip(*[toks[a:stop:size] for a in range(i + 4, j)]) if ns else repeat((), m)
+    mods = toks[i:stop:size]
+    out.extend(map(PrimitiveBuilder, map(name, mods, mods), map(name, types, types),
+                   toks[i + 2:stop:size], sargs, iargs, rargs))
+    return True
 
 
 _WORD = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
