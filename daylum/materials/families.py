@@ -99,8 +99,3 @@ def family_of(mod) -> Family:
         fams = getattr(module, "FAMILIES", None) or {spec.name: module.FAMILY}
         _CACHE[spec.name] = fams.get(spec.name) or next(iter(fams.values()))
     return _CACHE[spec.name]
-
-
-def by_kind(mats) -> dict[int, Family]:
-    """kind code -> family, for the kinds of a material table (its ``families``)."""
-    return mats.families

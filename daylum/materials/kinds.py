@@ -1,4 +1,8 @@
-"""Material family codes shared by the material table, the lights and the tracer."""
+"""Material family codes: the kind of each row of the material table.
+
+Each code belongs to one family (``daylum.materials.families``); a new family takes the next
+free code here.
+"""
 
 VOID = 0        # invisible: rays pass straight through (void surfaces, void illum alternates)
 WARD = 1        # plastic, metal, trans, plastic2, metal2, trans2
@@ -14,12 +18,3 @@ MIXTURE = 10    # a mixture of materials: resolved per lane before shading (mate
 FUNC = 11       # plasfunc, metfunc, transfunc, *data, BRTDfunc (materials.funcmat)
 PRISM = 12      # prism1, prism2, direct1: light redirection (materials.prism)
 MIST = 13       # mist: boundary of a participating medium, rays pass (materials.mist)
-
-EMITTERS = (LIGHT, SPOT, GLOW, ILLUM)
-
-#: material types whose reflectance is given by function or data files: a later issue
-FUNCTION_TYPES = (
-    "plasfunc", "metfunc", "transfunc", "BRTDfunc", "plasdata", "metdata", "transdata",
-    "BSDF", "aBSDF", "ashik2", "mist", "direct2", "mixfunc",
-    "mixdata", "mixpict", "mixtext", "clip",
-)
