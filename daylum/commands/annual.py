@@ -113,7 +113,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args) -> int:
-
     import daylum.scene
     from daylum.annual.metrics import MetricSettings
     from daylum.annual.schedule import DEFAULT_OCCUPANCY, occupancy_hours, read_schedule

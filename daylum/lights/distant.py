@@ -165,7 +165,6 @@ class Portals:
         self.solid = len(tris) <= self.MAX_SOLID
 
     def _omegas(self, x):
-
         runs = _runs(x)
         if runs is not None:  # a sensor's paths share one point: once per run of equal rows
             head, inv = runs
@@ -179,7 +178,6 @@ class Portals:
         (ua, ub) stays well spread over the portals.
         """
         if self.solid:
-
             om = self._omegas(x)
             tot = np.maximum(om.sum(axis=1), 1e-300)
             k, u1 = pick_rescaled(np.cumsum(om, axis=1) / tot[:, None], ua)
@@ -231,7 +229,6 @@ class Portals:
         return self._corners_of(x, n)
 
     def _corners_of(self, x, n):
-
         t = self._fine()[0]
         v = t[None, :, :, :] - x[:, None, None, :]  # (m, K, 3 vertices, 3)
         v = v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-300)

@@ -100,7 +100,6 @@ class ConeFamily:
     def _hidden(self, x, wi, d) -> np.ndarray:
         """True (n,) where the surface itself lies between x and the sampled point."""
         if self._table is None:
-
             self._table = ConeTable(self.p0[None], self.p1[None], [self.r0], [self.r1],
                                     [self.sign], [0])
         n = len(x)

@@ -257,7 +257,6 @@ def find_virtual_locals(geom, mats, local) -> list:
             if mats.kind[src.mat] not in _LOCAL_KINDS or src.surf == gs.index:
                 continue
             if kind == kinds.PRISM:
-
                 through += prism_locals(gs, int(m), prisms[int(m)], i, src, nsurf, frame)
                 continue
             pts, r = _source_extent(src)

@@ -34,7 +34,6 @@ class AshikMaterial:
     type = "ashik2"
 
     def __init__(self, mod):
-
         p = mod.prim
         if len(p.rargs) != 8:
             raise fail(mod, "needs exactly 8 real arguments")

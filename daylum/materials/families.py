@@ -90,7 +90,6 @@ def family_of(mod) -> Family:
     spec = mod.spec
     path = spec.family
     if not path:
-
         p = mod.prim
         raise SceneError(f"'{p.id}' of type {p.type} is not a material daylum can trace",
                          p.file, p.line)

@@ -201,7 +201,6 @@ class KlemsMaterial:
     def patches(self):
         """Patch-importance sampling table (``klems_sampling.PatchTable``), built once."""
         if getattr(self, "_patches", None) is None:
-
             self._patches = PatchTable(self)
         return self._patches
 
@@ -286,7 +285,6 @@ class KlemsLobes:
     and the scattered part is sampled cosine-weighted only."""
 
     def __init__(self, fms, mm, P, D, Ng, n, col, T):
-
         k = len(D)
         self.n = n
         self.wo = -D
@@ -339,7 +337,6 @@ class KlemsLobes:
         return np.column_stack([dot(v, self.x[L]), dot(v, self.y[L]), dot(v, self.z[L])])
 
     def eval(self, wi, sel=None):
-
         L = np.arange(len(self.n)) if sel is None else np.asarray(sel)
         cosi = dot(self.n[L], wi)
         up = cosi > 0
@@ -374,7 +371,6 @@ class KlemsLobes:
         return fc, pdf
 
     def sample(self, u0, u1, u2):
-
         t, s = frame(self.n)
         r = np.sqrt(u1)
         phi = 2 * np.pi * u2

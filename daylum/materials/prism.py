@@ -47,7 +47,6 @@ class PrismMaterial:
     """One prism1/prism2/direct1 material, compiled (``nredirect`` = 1 or 2)."""
 
     def __init__(self, mod):
-
         p = mod.prim
         self.mod = mod
         self.type = p.type

@@ -264,7 +264,6 @@ class _Ward(Family):
     def lobes(self, mats, mm, i, H, D, n, col):
         udir = mats.udir[mm] if np.any(mats.udir[mm] != 0) else None
         if mats.orients and any(int(x) in mats.orients for x in np.unique(mm)):
-
             udir = orient_dirs(mats, mm, i, H, D, n, udir)
         return Lobes(col, mats.spec[mm], mats.au[mm], mats.av[mm], mats.trans[mm],
                      mats.tspec[mm], mats.metal[mm], udir, n, -D)

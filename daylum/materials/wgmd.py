@@ -66,7 +66,6 @@ class WGMDMaterial:
     type = "WGMDfunc"
 
     def __init__(self, mod):
-
         p = mod.prim
         if len(p.sargs) < 13 or len(p.rargs) < 9:
             raise fail(mod, "needs 13+ string arguments (rs_mod rs rs_urough rs_vrough ts_mod "

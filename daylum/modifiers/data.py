@@ -20,7 +20,6 @@ from daylum.modifiers.base import arity, data_program, fail, file_arg, rargs, to
 
 
 def load_grid(mod, path):
-
     try:
         return load_data(path)
     except (DataError, OSError) as err:

@@ -52,7 +52,6 @@ class MixCoefficient:
             self.coords = [self.prog.evaluator(x) for x in p.sargs[5:5 + nd]]
             self.xf = transform(mod, 5 + nd)
         elif t == "mixpict":
-
             if len(p.sargs) < 7:
                 raise fail(mod, "needs 7 or more string arguments")
             self.grids = picture_grids(mod, file_arg(mod, 0))
@@ -61,7 +60,6 @@ class MixCoefficient:
             self.uv = [self.prog.evaluator(x) for x in p.sargs[5:7]]
             self.xf = transform(mod, 7)
         elif t == "mixtext":
-
             self.text = TextLayout(mod, first=2, nfix=9)
             self.xf = None
         else:

@@ -22,7 +22,6 @@ class FuncPattern:
     """One brightfunc or colorfunc primitive, compiled."""
 
     def __init__(self, mod):
-
         p = mod.prim
         nexpr = 1 if p.type == "brightfunc" else 3
         if len(p.sargs) < nexpr + 1:

@@ -167,6 +167,5 @@ def compile_spectral(mod):
     if t == "specdata":
         return DataSpectrum(mod)
     if t == "specpict":
-
         return SpecPictPattern(mod)
     raise fail(mod, "is not a spectral pattern")

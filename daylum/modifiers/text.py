@@ -171,7 +171,6 @@ class TextLayout:
     """
 
     def __init__(self, mod, first: int, nfix: int):
-
         p = mod.prim
         self.mod = mod
         if len(p.sargs) < first + 2:

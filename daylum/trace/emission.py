@@ -67,7 +67,6 @@ def distant_hits(ctx, S, out: np.ndarray) -> None:
         # by its virtual source
         vm = S.vm
         if len(ctx.lights.virtual):
-
             vm = np.where(vm >= 0, vm % cover_base(len(ctx.geom.surfaces)), vm)
         for v in ctx.lights.virtual:
             w = np.where(light & delta & np.isin(vm, v.keys) & (src == v.sun), 0.0, w)
@@ -155,7 +154,6 @@ def emitter_hits(ctx, S, H, m: np.ndarray, out: np.ndarray) -> None:
     # virtual source, right after a diffuse event is counted by that virtual source
     vl = getattr(lights, "virtual_local", ())
     if vl:
-
         vm = S.vm
         cover = np.where(vm >= 0, vm // cover_base(len(ctx.geom.surfaces)) - 1, -1)
         for j, v in enumerate(vl):

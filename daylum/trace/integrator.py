@@ -42,7 +42,6 @@ class Context:
     """Everything built once per scene and worker: geometry, materials, lights."""
 
     def __init__(self, scene, geom=None):
-
         self.scene = scene
         self.geom = geom if geom is not None else build(scene)
         self.mats = compile_materials(self.geom, scene)
@@ -181,7 +180,6 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None, cach
             h = geom.intersect(S.o, S.d)
         first = False
         if mats.mists:  # participating media: extinction and in-scattering on the segment
-
             advance(ctx, S, h, out)
         miss = ~h.hit
         if np.any(miss):
@@ -192,24 +190,8 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None, cach
         S = S.take(hit)
         S.vkey = segment_keys(S.key, S.seg)  # every decision at these hits
         H = h.take(hit)
-        m = mats.surf_mat[H.surf]
-        if ctx.anti_sub is not None:
-            m, anti_pass, S.anti = antimatter.resolve(
-                geom, mats, ctx.anti_sub, m, S.d, H, S.anti)
-            m = np.where(anti_pass, 0, m)  # passes straight on, like an invisible surface
-        if mats.mixtures:  # mixtures of materials: one material per lane, before shading
-            m = choose_mixtures(mats, m, S.d, H, S.vkey)
-        # emitters: illum seen from behind (or by camera rays) is its alternate material;
-        # a mirror with an alternate material shows that material to every non-source ray
+        m = _materials_seen(ctx, S, H)
         k = mats.kind[m]
-        front = dot(S.d, H.N) < 0
-        alt_ill = (k == kinds.ILLUM) & (S.primary | ~front)
-        alt_mir = (k == kinds.MIRROR) & (mats.alt[m] >= 0)
-        swap = alt_ill | alt_mir
-        if np.any(swap):
-            m = m.copy()
-            m[swap] = np.maximum(mats.alt[m[swap]], 0)
-            k = mats.kind[m]
         keep = np.zeros(len(m), bool)       # lanes that continue
         # S holds this bounce's own compacted arrays (``take`` copies): each family writes
         # its own lanes in place after reading them; the prism redirection reads the old
@@ -218,25 +200,7 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None, cach
         if np.any(k == kinds.PRISM):
             newS.d = S.d.copy()
         spawn: list[PathState] = []         # extra lanes made by splitting (glass)
-        b = Shading(ctx, S, H, m, newS, keep, out, bounces, spawn, settings, cache, log)
-        em = np.isin(k, _emitting(mats))
-        if np.any(em):
-            emitter_hits(ctx, S.take(em), H.take(em), m[em], out)
-        # a boolean mask per family (a handful of them) costs less than sorting the lanes;
-        # families in the order of their kind codes
-        for kind, fam in mats.families.items():
-            if fam.event in (EMIT, MIXTURE):
-                continue
-            i = np.flatnonzero(k == kind)
-            if len(i) == 0:
-                continue
-            if fam.event == PASS:  # invisible, antimatter, mist: straight on, MIS unchanged
-                newS.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], S.d[i])
-                keep[i] = True
-            elif fam.event == LOBES:
-                _scatter(b, i, fam)
-            else:
-                fam.shade(b, i)
+        _shade(Shading(ctx, S, H, m, newS, keep, out, bounces, spawn, settings, cache, log), k)
         if spawn:
             # state a later family added (a dielectric's d0/p0) after the split gets its
             # neutral value in the split lanes
@@ -245,6 +209,51 @@ def _run(ctx: Context, S: PathState, out: np.ndarray, settings, tmax0=None, cach
         newS.seg = newS.seg + 1
         keep &= newS.seg <= max_seg
         S = newS.take(keep)
+
+
+def _materials_seen(ctx, S: PathState, H) -> np.ndarray:
+    """The material id (n,) each lane's hit is shaded with: antimatter's volumes passed
+    through, mixtures of materials chosen, an illum seen from behind (or by a camera ray) and
+    a mirror with an alternate material shown as that material."""
+    geom, mats = ctx.geom, ctx.mats
+    m = mats.surf_mat[H.surf]
+    if ctx.anti_sub is not None:
+        m, anti_pass, S.anti = antimatter.resolve(geom, mats, ctx.anti_sub, m, S.d, H, S.anti)
+        m = np.where(anti_pass, 0, m)  # passes straight on, like an invisible surface
+    if mats.mixtures:  # mixtures of materials: one material per lane, before shading
+        m = choose_mixtures(mats, m, S.d, H, S.vkey)
+    k = mats.kind[m]
+    front = dot(S.d, H.N) < 0
+    alt_ill = (k == kinds.ILLUM) & (S.primary | ~front)
+    alt_mir = (k == kinds.MIRROR) & (mats.alt[m] >= 0)
+    swap = alt_ill | alt_mir
+    if np.any(swap):
+        m = m.copy()
+        m[swap] = np.maximum(mats.alt[m[swap]], 0)
+    return m
+
+
+def _shade(b: Shading, k: np.ndarray) -> None:
+    """Emitters counted, then every family present shades its lanes (one boolean mask per
+    family, which costs less than sorting the lanes; families in the order of their kind
+    codes)."""
+    mats, S, H = b.ctx.mats, b.S, b.H
+    em = np.isin(k, _emitting(mats))
+    if np.any(em):
+        emitter_hits(b.ctx, S.take(em), H.take(em), b.m[em], b.out)
+    for kind, fam in mats.families.items():
+        if fam.event in (EMIT, MIXTURE):
+            continue
+        i = np.flatnonzero(k == kind)
+        if len(i) == 0:
+            continue
+        if fam.event == PASS:  # invisible, antimatter, mist: straight on, MIS unchanged
+            b.new.o[i] = offset_origins(H.P[i], H.N[i], H.eps[i], S.d[i])
+            b.keep[i] = True
+        elif fam.event == LOBES:
+            _scatter(b, i, fam)
+        else:
+            fam.shade(b, i)
 
 
 def _emitting(mats) -> list[int]:

@@ -128,7 +128,6 @@ def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
         if mist:
             _mist_stretch(mats, m, D[lh], h.N[hit], h.t[hit], pend, lh, T)
         if anti_sub is not None:
-
             m, ap, anti[lh] = resolve(geom, mats, anti_sub, m, D[lh], h.take(hit), anti[lh])
             m = np.where(ap, 0, m)
         c = pass_coefficients(mats, m, D[lh], h.N[hit], from_glow[lh], h.P[hit], h.t[hit],
