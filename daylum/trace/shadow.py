@@ -124,22 +124,12 @@ def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
         if not np.any(hit):
             break
         lh = live[hit]
-        m = mats.surf_mat[h.surf[hit]]
+        hh = h.take(hit)
         if mist:
-            _mist_stretch(mats, m, D[lh], h.N[hit], h.t[hit], pend, lh, T)
-        if anti_sub is not None:
-            m, ap, anti[lh] = resolve(geom, mats, anti_sub, m, D[lh], h.take(hit), anti[lh])
-            m = np.where(ap, 0, m)
-        c = pass_coefficients(mats, m, D[lh], h.N[hit], from_glow[lh], h.P[hit], h.t[hit],
-                              h.surf[hit])
-        d2 = D[lh]
-        for kind, fam in _refracting(mats):
-            die = np.flatnonzero(mats.kind[m] == kind)
-            if len(die):
-                c[die], d2[die] = fam.shadow_refract(mats, m[die], D[lh[die]], h.N[hit][die],
-                                                     h.t[hit][die])
-                bent[lh[die]] = True
-                rem[lh[die]] = np.inf
+            _mist_stretch(mats, mats.surf_mat[hh.surf], D[lh], hh.N, hh.t, pend, lh, T)
+        c, d2, die = _through(geom, mats, hh, D[lh], from_glow[lh], anti_sub, anti, lh)
+        bent[lh[die]] = True
+        rem[lh[die]] = np.inf
         T[lh] *= c
         go = np.any(c > 0, axis=1)
         nxt = lh[go]
@@ -156,6 +146,25 @@ def transmit(geom, mats, org, D, tmax, from_glow, target=None, anti_sub=None,
     if exits:
         return T, D, P2, N2, bent
     return T
+
+
+def _through(geom, mats, h, D, from_glow, anti_sub, anti, lanes):
+    """What the surfaces hit (h) do to the shadow rays D of lanes: (transmission (k, 3),
+    direction after the surface (k, 3), rows refracted by it); anti (n,) is updated with
+    the antimatter volume each ray is in."""
+    m = mats.surf_mat[h.surf]
+    if anti_sub is not None:
+        m, ap, anti[lanes] = resolve(geom, mats, anti_sub, m, D, h, anti[lanes])
+        m = np.where(ap, 0, m)
+    c = pass_coefficients(mats, m, D, h.N, from_glow, h.P, h.t, h.surf)
+    d2 = D.copy()
+    bent = []
+    for kind, fam in _refracting(mats):
+        die = np.flatnonzero(mats.kind[m] == kind)
+        if len(die):
+            c[die], d2[die] = fam.shadow_refract(mats, m[die], D[die], h.N[die], h.t[die])
+            bent.append(die)
+    return c, d2, np.concatenate(bent) if bent else np.zeros(0, int)
 
 
 def _refracting(mats) -> list:
