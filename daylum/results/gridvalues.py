@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from daylum.core.units import rgb_to_lux
 from daylum.errors import DataError
 from daylum.textfile import read_text, to_float
 
@@ -154,24 +155,45 @@ def read_values(path: str | Path, *, quantity: str | None = None) -> GridValues:
         raise DataError(f"cannot read results: {err.strerror}", path) from None
     lines = text.splitlines()
     meta: dict[str, str] = {}
-    start = 0
-    if lines and lines[0].startswith("#?RADIANCE"):
-        # Radiance information header: up to the first blank line; keep its KEY=value lines.
-        for i, raw in enumerate(lines[1:], 2):
-            if not raw.strip():
-                start = i
-                break
-            kv = _split_meta(raw)
-            if kv:
-                meta.setdefault(kv[0], kv[1])
-        else:
-            raise DataError("Radiance header has no blank line ending it", path, 1)
+    start = _radiance_header(lines, meta, path)
+    names, rows, row_lines = _table(lines, start, meta, path)
+    meta.update(_sidecar_meta(path))
+    table = np.array(rows, dtype=float)
+    kind = _quantity(names, meta, quantity, path)
+    values, stderr, points, kind = _columns(table, names, kind, path)
+    if stderr is not None and np.any(stderr < 0):
+        bad = row_lines[int(np.argmax(stderr < 0))]
+        raise DataError("standard error is negative", path, bad)
+    if np.any(values < 0):  # illuminance, irradiance and daylight factors are never negative
+        bad = row_lines[int(np.argmax(values < 0))]
+        raise DataError(f"negative value {values[values < 0][0]:g}: illuminance and daylight "
+                        "factors are 0 or more", path, bad)
+    return GridValues(np.ascontiguousarray(values), None if stderr is None else
+                      np.ascontiguousarray(stderr), points, kind, meta, path)
+
+
+def _radiance_header(lines: list[str], meta: dict, path: str) -> int:
+    """The number of lines of a Radiance information header (0: none); its KEY=value lines
+    go into meta."""
+    if not (lines and lines[0].startswith("#?RADIANCE")):
+        return 0
+    for i, raw in enumerate(lines[1:], 2):
+        if not raw.strip():
+            return i
+        kv = _split_meta(raw)
+        if kv:
+            meta.setdefault(kv[0], kv[1])
+    raise DataError("Radiance header has no blank line ending it", path, 1)
+
+
+def _table(lines: list[str], start: int, meta: dict, path: str):
+    """(column names or None, rows of numbers, their line numbers) of the lines after
+    ``start``; ``# key: value`` lines go into meta."""
     names: list[str] | None = None
     rows: list[list[float]] = []
     row_lines: list[int] = []
     for lineno in range(start + 1, len(lines) + 1):
-        raw = lines[lineno - 1]
-        s = raw.strip()
+        s = lines[lineno - 1].strip()
         if not s:
             continue
         tokens = s.lstrip("#").replace(",", " ").split()
@@ -196,10 +218,12 @@ def read_values(path: str | Path, *, quantity: str | None = None) -> GridValues:
         row_lines.append(lineno)
     if not rows:
         raise DataError("no values in file", path)
-    meta.update(_sidecar_meta(path))
-    table = np.array(rows, dtype=float)
-    points = None
-    stderr = None
+    return names, rows, row_lines
+
+
+def _quantity(names, meta: dict, quantity: str | None, path: str) -> str:
+    """The quantity of the file: what its columns and its metadata say (they must agree),
+    and what the caller asks for (it must be that one)."""
     kind = _quantity_from_meta(meta, path) or None
     if names is not None:  # the columns say it too: df, lux (or R G B: illuminance)
         has_df, has_lux = _column(names, "df") is not None, _column(names, "lux") is not None
@@ -212,7 +236,12 @@ def read_values(path: str | Path, *, quantity: str | None = None) -> GridValues:
         raise DataError(f"the file holds {kind.replace('_', ' ')} ({UNITS[kind][0]}), not "
                         f"{quantity.replace('_', ' ')}"
                         + (": leave out --df" if quantity == "daylight_factor" else ""), path)
-    kind = quantity or kind or "illuminance"
+    return quantity or kind or "illuminance"
+
+
+def _columns(table: np.ndarray, names, kind: str, path: str):
+    """(values, stderr or None, points or None, quantity) from the table's columns."""
+    points = stderr = None
     if names is not None:
         if all(c in names for c in ("x", "y", "z", "dx", "dy", "dz")):
             points = table[:, [names.index(c) for c in ("x", "y", "z", "dx", "dy", "dz")]]
@@ -222,34 +251,20 @@ def read_values(path: str | Path, *, quantity: str | None = None) -> GridValues:
         elif i_lux is not None:
             values, i_se = table[:, i_lux], _column(names, "lux_stderr")
         else:
-            from daylum.core.units import rgb_to_lux
-
             rgb = table[:, [names.index(c) for c in ("r", "g", "b")]]
             values, i_se = rgb_to_lux(rgb), None
         if i_se is not None:
             stderr = table[:, i_se]
-    else:
-        ncol = table.shape[1]
-        if ncol == 1:
-            values = table[:, 0]
-        elif ncol == 2:
-            values, stderr = table[:, 0], table[:, 1]
-        elif ncol == 3:
-            from daylum.core.units import rgb_to_lux
-
-            values = rgb_to_lux(table)
-        else:
-            raise DataError(f"{ncol} columns and no header line naming them; expected 1 "
-                            "(value), 2 (value stderr), 3 (R G B) or a tsv header", path)
-    if stderr is not None and np.any(stderr < 0):
-        bad = row_lines[int(np.argmax(stderr < 0))]
-        raise DataError("standard error is negative", path, bad)
-    if np.any(values < 0):  # illuminance, irradiance and daylight factors are never negative
-        bad = row_lines[int(np.argmax(values < 0))]
-        raise DataError(f"negative value {values[values < 0][0]:g}: illuminance and daylight "
-                        "factors are 0 or more", path, bad)
-    return GridValues(np.ascontiguousarray(values), None if stderr is None else
-                      np.ascontiguousarray(stderr), points, kind, meta, path)
+        return values, stderr, points, kind
+    ncol = table.shape[1]
+    if ncol == 1:
+        return table[:, 0], None, None, kind
+    if ncol == 2:
+        return table[:, 0], table[:, 1], None, kind
+    if ncol == 3:
+        return rgb_to_lux(table), None, None, kind
+    raise DataError(f"{ncol} columns and no header line naming them; expected 1 (value), 2 "
+                    "(value stderr), 3 (R G B) or a tsv header", path)
 
 
 def _quantity_from_meta(meta: dict, path: str) -> str:
