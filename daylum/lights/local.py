@@ -85,11 +85,11 @@ def local_emission(mats, src, wi, dist, y, ny):
         Le[f] *= chain_colour(mats, chain, np.full(len(f), src.surf), y[f], wi[f], ny[f],
                               dist[f])
     ok = front
-    # the axis and radius of this source in world coordinates (an instanced copy's own)
+    # the axis of this source in world coordinates (an instanced copy's own); a glow with
+    # maxrad > 0 is sampled at any distance (maxrad is Radiance's shadow-test radius: its
+    # light beyond it still arrives, through interreflection there)
     if k == kinds.SPOT:
         ok = ok & (-(wi @ src.aim) >= mats.spot_cos[m])
-    if k == kinds.GLOW:
-        ok = ok & (dist <= src.maxrad)
     return np.where(ok[:, None], Le, 0.0)
 
 

@@ -3,11 +3,13 @@
 A ray that reaches an emitter adds its radiance times the MIS weight that complements the
 next-event estimate made at the ray's last scattering point:
 
-- light, spotlight, illum (front side), glow within maxrad of that point: sampled directly,
-  so a scattered ray adds the power-heuristic share pb^2 / (pb^2 + pl^2), and
-  all of it after a specular event (which next-event estimation cannot follow). A spotlight
-  is counted by next-event estimation only (its focal-distance rule is not a radiance).
-- glow with maxrad = 0, or beyond maxrad: never sampled directly, counted in full.
+- light, spotlight, illum (front side), glow with maxrad > 0: sampled directly, so a
+  scattered ray adds the power-heuristic share pb^2 / (pb^2 + pl^2), and all of it after a
+  specular event (which next-event estimation cannot follow). A spotlight is counted by
+  next-event estimation only (its focal-distance rule is not a radiance). A glow's maxrad is
+  Radiance's radius for shadow tests; the light beyond it arrives all the same (in Radiance
+  through the interreflection calculation), so daylum samples the glow at any distance.
+- glow with maxrad = 0: never sampled directly, counted in full.
 - glow with maxrad < 0: only seen by camera rays; lights nothing.
 - the back of a light, spotlight or glow is black and stops the ray.
 - distant sources: a sun (light) like a local source, the glowing sky with the MIS share
@@ -107,7 +109,6 @@ def emitter_hits(ctx, S, H, m: np.ndarray, out: np.ndarray) -> None:
     front = dot(D, H.N) < 0
     prim = S.primary
     delta = S.delta | prim
-    dist = np.linalg.norm(H.P - S.prev, axis=1)
     maxrad = mats.maxrad[m]
     src = lights.light_of_surf[H.surf]
     sampled = src >= 0
@@ -124,10 +125,6 @@ def emitter_hits(ctx, S, H, m: np.ndarray, out: np.ndarray) -> None:
     count &= ~glow | (maxrad >= 0) | prim
     if not np.any(count):
         return
-    # a glow is a direct source only within maxrad of the point that would have sampled it
-    if lights.nlocal:
-        maxrad = np.where(sampled, lights.src_maxrad[np.maximum(src, 0)], maxrad)
-    sampled &= ~glow | (dist <= maxrad)
     w = np.ones(len(m))
     shared = count & sampled & ~delta
     if np.any(shared):

@@ -293,7 +293,6 @@ def _instanced_and_flat(tmp_path, radiance, lamp: str):
 
 SENSORS = [[x, y, 0, 0, 0, 1] for x in (-2.0, -0.5, 1.0, 2.5) for y in (-1.0, 0.5, 2.0)] + \
     [[0, 0, 1.2, 1, 0, 0], [0.3, 0.2, 1.0, -0.6, 0.8, 0], [0.35, -0.375, 0.2, 0, 0, 1]]
-# the last sensor is 2 m from the glow of the scaled copy: inside maxrad 1.5 x 1.5 only
 
 
 @pytest.mark.radiance
@@ -302,14 +301,21 @@ def test_lights_in_instances_equal_the_lamp_written_out_flat(tmp_path, radiance)
     lights in two instances (rotated, one scaled by 1.5) light the floor exactly as the same
     lamp written out by xform (which turns the spotlight's axis and scales its focal distance
     and the glow's maxrad): daylum instance = daylum flat, and flat = rtrace -ab 0 within 3 %
-    (rtrace itself ignores light sources inside instances: that octree gives 0)."""
+    (rtrace itself ignores light sources inside instances: that octree gives 0). daylum
+    samples a glow at any distance (maxrad is Radiance's shadow-test radius); rtrace -ab 0
+    counts it within maxrad only, so its reference scene gives the glow a maxrad reaching
+    every sensor."""
     pi, pf = _instanced_and_flat(tmp_path, radiance, LAMP_A)
     li, ei = daylum_lux(pi, SENSORS, samples=256, direct_only=True)
     lf, ef = daylum_lux(pf, SENSORS, samples=256, direct_only=True)
     assert np.all(np.abs(li - lf) <= 4 * np.hypot(ei, ef) + 1e-3 * lf), (li, lf)
+    far = tmp_path / "far"
+    far.mkdir()
+    _, pr = _instanced_and_flat(far, radiance, LAMP_A.replace("200 200 200 1.5",
+                                                              "200 200 200 100"))
     # rtrace's area sources subdivided finely (its default -ds 0.2 reads 2.5 % low at the
     # sensor facing the glow from 0.4 m)
-    ref = rtrace_lux(radiance, pf, SENSORS, "-ab", "0", "-ds", "0.01")
+    ref = rtrace_lux(radiance, pr, SENSORS, "-ab", "0", "-ds", "0.01")
     assert np.all(np.abs(lf - ref) <= 0.03 * ref + 4 * ef + 1e-6), (lf, ref)
     assert np.all(li > 0)
 

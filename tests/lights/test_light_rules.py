@@ -117,8 +117,8 @@ g sphere ball
 
 @pytest.mark.parametrize("maxrad", [0.0, 1.0, 5.0])
 def test_glow_lights_within_and_beyond_maxrad(tmp_path, maxrad):
-    """A glow sphere lights points within maxrad as a direct source and points beyond only
-    through interreflection; either way E = pi L (r/d)^2 (no double counting)."""
+    """A glow sphere with maxrad > 0 is sampled at any distance, one with maxrad 0 is found by
+    scattered rays only; either way E = pi L (r/d)^2 (no double counting)."""
     p = write_scene(tmp_path, GLOW_BALL.format(maxrad=maxrad))
     pts = [[0, 0, 1.5, 0, 0, 1], [0, 0, 0, 0, 0, 1]]
     lux, err = daylum_lux(p, pts, samples=4096)
