@@ -43,7 +43,9 @@ full paths where the view's rays land, as rpict's ambient cache; --cache-accurac
 -aa). --cache off traces every path in full (slower, no interpolation). See docs/image.md.
 
 --png FILE also writes a tone-mapped 8-bit preview (log-average luminance to mid grey,
-Reinhard compression, sRGB; see docs/image.md). --exposure M multiplies the stored values
+Reinhard compression, sRGB; see docs/image.md); with --denoise that preview is made from a
+denoised copy (Intel Open Image Denoise): the HDR picture, and all that is measured on it,
+stays as traced. --exposure M multiplies the stored values
 and records EXPOSURE=M in the header, as pfilt -e does (tools divide it out again).
 """
 
@@ -89,6 +91,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="multiply stored values, write EXPOSURE= (like pfilt -e)",
     )
     p.add_argument("--png", metavar="FILE.png", help="also write a tone-mapped PNG")
+    p.add_argument("--denoise", action="store_true",
+                   help="denoise the PNG preview (Intel Open Image Denoise, the 'denoise' "
+                        "extra); the HDR picture is written as traced")
 
 
 def _view_line(view) -> str:
@@ -110,6 +115,12 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--pixel-rays must be at least 1")
     if args.exposure is not None and args.exposure <= 0:
         raise UsageError("--exposure must be positive")
+    if args.denoise:
+        if not args.png:
+            raise UsageError("--denoise applies to the PNG preview: give --png FILE.png too")
+        from daylum.picture.denoise import available
+
+        available()  # before tracing: say so now if pyoidn is missing
 
     from daylum.fileio import check_output
 
@@ -151,5 +162,10 @@ def run(args: argparse.Namespace) -> int:
         header=[cmd.replace("\n", " ")],
     )
     if args.png:
-        write_png(args.png, result.rgb)
+        if args.denoise:
+            from daylum.picture.denoise import denoise
+
+            write_png(args.png, denoise(result.rgb))
+        else:
+            write_png(args.png, result.rgb)
     return 0
