@@ -182,7 +182,7 @@ def main() -> int:
     finally:
         client.close()
         cluster.close()
-    from daylum.trace.grid import CHUNK_LANES
+    from daylum.drivers.grid import CHUNK_LANES
 
     same = all(np.array_equal(getattr(results[0], f), getattr(r, f)) for r in results[1:]
                for f in ("rgb", "rgb_stderr", "lux_stderr", "samples"))

@@ -167,7 +167,7 @@ def measure(prof, label, fn, paths):
 
 def grid_case(prof, name, samples):
     import daylum.scene
-    from daylum.trace.grid import irradiance
+    from daylum.drivers.grid import irradiance
 
     rad = ROOT / "scenes" / name / f"{name}.rad"
     pts = np.loadtxt(ROOT / "sensors" / f"{name}.pts", ndmin=2)
@@ -182,7 +182,7 @@ def grid_case(prof, name, samples):
 
 def picture_case(prof, samples, width=96, height=72):
     import daylum.scene
-    from daylum.trace.camera import render
+    from daylum.drivers.image import render
     from daylum.trace.view import View, apply_options
 
     rad = ROOT / "scenes" / "office" / "office.rad"
@@ -234,12 +234,12 @@ def startup(tmp: Path, quick: bool) -> list[str]:
     cli = [sys.executable, "-m", "daylum", "grid", office, "--target-error", "0"]
     p10 = tmp / "p10.pts"
     office_points(10, p10)
-    imp, _ = child([sys.executable, "-c", "import daylum.commands.grid as g, daylum.trace.grid,"
+    imp, _ = child([sys.executable, "-c", "import daylum.commands.grid as g, daylum.drivers.grid,"
                     " daylum.scene, daylum.geometry.build"])
     nop, _ = child([sys.executable, "-c", "pass"])
     vtk = subprocess.run([sys.executable, "-c",
                           "import sys, runpy; sys.argv = ['daylum', 'grid', '--help'];\n"
-                          "import daylum.commands.grid, daylum.trace.grid, daylum.scene,"
+                          "import daylum.commands.grid, daylum.drivers.grid, daylum.scene,"
                           " daylum.geometry.build, daylum.trace.integrator\n"
                           "print(sorted(m for m in ('vtk', 'pyvista', 'vtkmodules', 'dask',"
                           " 'scipy', 'rich', 'numba') if m in sys.modules))"],

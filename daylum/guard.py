@@ -3,7 +3,7 @@
 * a :class:`daylum.errors.DaylumError` prints its one line (``file:line: what``, or
   ``daylum COMMAND: what`` when no file is at fault), exit 2;
 * Ctrl-C (SIGINT) prints ``daylum: interrupted``, exit 130 (pools stop their workers at
-  once, see ``daylum.trace.pool``; outputs are atomic, so the old output stays intact);
+  once, see ``daylum.drivers.pool``; outputs are atomic, so the old output stays intact);
 * a closed pipe (``daylum grid ... | head -1``) ends quietly with 141, the status a
   program killed by SIGPIPE has in the shell;
 * an operating-system error (full disk, missing file, no permission) prints

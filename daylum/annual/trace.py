@@ -128,8 +128,8 @@ class _Coefficients:
 
 def _trace_block(runner, rows, settings, probe, nworkers, progress, t0):
     """Passes over rows (k, 6) until each sensor's annual check value reaches the target
-    error (see ``daylum.trace.grid._passes``); returns the block's _Coefficients."""
-    from daylum.trace.grid import _chunks
+    error (see ``daylum.drivers.grid._passes``); returns the block's _Coefficients."""
+    from daylum.drivers.grid import _chunks
 
     n = len(rows)
     st = settings.stage
@@ -161,7 +161,7 @@ def _trace_block(runner, rows, settings, probe, nworkers, progress, t0):
 def _sun_rays(run, rows, settings, dirs) -> np.ndarray:
     """Direct-sun factors (h, k) of sensors rows (k, 6) for sun directions dirs (h, 3)
     (``daylum.trace.basis.sun_transmittance``), run as tasks of the runner."""
-    from daylum.trace.grid import CHUNK_LANES
+    from daylum.drivers.grid import CHUNK_LANES
 
     per = max(1, CHUNK_LANES // max(1, 9 * len(dirs)) * 16)
     nw = getattr(run, "nworkers", settings.nworkers)
@@ -224,7 +224,7 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
     kw : tracer
     settings (samples, target_error, max_samples, time_limit, seed, workers, bounces).
     """
-    from daylum.trace.grid import _Runner
+    from daylum.drivers.grid import _Runner
     from daylum.trace.integrator import Context
     from daylum.trace.settings import make_settings
 

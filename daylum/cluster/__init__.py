@@ -6,7 +6,7 @@
 
 ``package``: the scene as its resolved files keyed by content hash, rebuilt on workers;
 ``worker``: the worker-side scene cache and the chunk task; ``runner``: DaskRunner (the
-``run``/``close`` interface of daylum.trace.grid's local runner), ChunkError. dask is
+``run``/``close`` interface of daylum.drivers.grid's local runner), ChunkError. dask is
 imported only when a runner is made. See docs/cluster.md.
 """
 

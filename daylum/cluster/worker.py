@@ -2,8 +2,8 @@
 
 ``run_chunk`` is the dask task. The first chunk of a scene on a worker process writes the
 package's files to a private folder, rebuilds the Scene and the tracer context exactly as a
-local worker does (``daylum.trace.grid._worker_init``) and keeps it; later chunks of the same
-scene (same hash) reuse it. The chunk itself is ``daylum.trace.grid._sensor_chunk``, the
+local worker does (``daylum.drivers.grid._worker_init``) and keeps it; later chunks of the same
+scene (same hash) reuse it. The chunk itself is ``daylum.drivers.grid._sensor_chunk``, the
 function local runs use, so the numbers are the same bits.
 """
 
@@ -89,7 +89,7 @@ def _tune_malloc() -> None:
 
 def _new_context(scene, settings):
     """The tracer context built as a local pool worker builds it."""
-    from daylum.trace import grid
+    from daylum.drivers import grid
 
     grid._worker_init(scene, settings)
     return grid._W.pop("ctx")
@@ -133,8 +133,8 @@ def run_chunk(pkg, rows, idx, passes, settings):
     errors) come back as values, since retrying them cannot help; anything else raises and is
     retried by dask.
     """
+    from daylum.drivers.grid import _sensor_chunk
     from daylum.errors import DaylumError
-    from daylum.trace.grid import _sensor_chunk
 
     idx = np.asarray(idx, dtype=np.int64)
     try:

@@ -115,7 +115,7 @@ def _render(args, items):
     import sys
 
     import daylum
-    from daylum.trace.camera import render
+    from daylum.drivers.image import render
     from daylum.trace.view import View, view_from_args
 
     base = View(type="a", vh=180.0, vv=180.0)

@@ -100,10 +100,10 @@ def _view_line(view) -> str:
 def run(args: argparse.Namespace) -> int:
     import sys
 
+    from daylum.drivers.image import render
     from daylum.errors import UsageError
     from daylum.picture import write_picture
     from daylum.picture.png import write_png
-    from daylum.trace.camera import render
     from daylum.trace.view import resolution, view_from_args
 
     if args.aa < 1:

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.drivers.image import view_rays
 from daylum.errors import DataError
-from daylum.trace.camera import view_rays
 from daylum.trace.view import TYPES, View, parse_view_line
 from daylum.units import rgb_to_lux
 

@@ -13,14 +13,14 @@ from __future__ import annotations
 
 def irradiance(scene, sensors, progress=None, **settings):
     """Irradiance (W/m^2, lux) with standard errors at sensors (n, 6) x y z dx dy dz."""
-    from daylum.trace.grid import irradiance as _irr
+    from daylum.drivers.grid import irradiance as _irr
 
     return _irr(scene, sensors, progress=progress, **settings)
 
 
 def radiance(scene, org, dirs, **settings):
     """Radiance (n, 3) W/sr/m^2 with standard errors along rays org, dirs (n, 3)."""
-    from daylum.trace.grid import radiance as _rad
+    from daylum.drivers.grid import radiance as _rad
 
     return _rad(scene, org, dirs, **settings)
 

@@ -204,7 +204,7 @@ def build(runner, sensors: np.ndarray, settings, nworkers, rays: bool = False,
     is seen."""
     from dataclasses import replace
 
-    from daylum.trace.grid import _chunks, _passes
+    from daylum.drivers.grid import _chunks, _passes
 
     def run_rows(stage, rows):
         """One task result per chunk of rows, for a probe or radius stage."""

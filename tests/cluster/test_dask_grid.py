@@ -40,7 +40,7 @@ def test_same_bits_as_local_for_any_chunking(dask_client, room, monkeypatch):
     import daylum.scene
     from daylum.cluster import worker
     from daylum.cluster.package import pack
-    from daylum.trace import grid
+    from daylum.drivers import grid
 
     scene = daylum.scene.load(room)
     s = room_sensors(6)
@@ -94,7 +94,7 @@ def test_failing_chunk_names_its_sensors(dask_client, tmp_path):
     of that chunk (those of the second room only) and the .cal file:line."""
     import daylum.scene
     from daylum.cluster import ChunkError
-    from daylum.trace import grid
+    from daylum.drivers import grid
 
     path = _two_rooms(tmp_path)
     scene = daylum.scene.load(path)

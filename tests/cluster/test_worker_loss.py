@@ -15,7 +15,7 @@ def test_killed_worker_loses_nothing(room, monkeypatch):
     import daylum.scene
     import daylum.trace
     from daylum.cluster import dask_runner
-    from daylum.trace import grid
+    from daylum.drivers import grid
 
     scene = daylum.scene.load(room)
     s = room_sensors(6)

@@ -51,8 +51,8 @@ def pictures(tmp_path_factory, radiance):
                                      cwd=d, text=False))
             out[("rpict", sky, name)] = pic
     import daylum
+    from daylum.drivers.image import render
     from daylum.picture import write_picture
-    from daylum.trace.camera import render
     from daylum.trace.view import view_from_args
 
     for sky in ("overcast", "sun"):

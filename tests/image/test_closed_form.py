@@ -13,8 +13,8 @@ import pytest
 
 import daylum
 from daylum.cli import main
+from daylum.drivers.image import render
 from daylum.picture import read_picture
-from daylum.trace.camera import render
 from daylum.trace.view import View
 
 LS = np.array([2.0, 3.0, 4.0])

@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 import daylum
+from daylum.drivers.image import pixel_positions, render, view_rays
 from daylum.materials.glass import coefficients
-from daylum.trace.camera import pixel_positions, render, view_rays
 from daylum.trace.view import View
 
 LS = np.array([2.0, 3.0, 4.0])

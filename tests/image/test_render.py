@@ -14,8 +14,8 @@ import pytest
 
 import daylum.trace as trace
 from daylum.cli import main
+from daylum.drivers.image import pixel_positions, render, view_rays
 from daylum.picture import read_picture
-from daylum.trace.camera import pixel_positions, render, view_rays
 from daylum.trace.view import View
 
 

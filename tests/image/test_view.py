@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from daylum.drivers.image import primary_rays
 from daylum.errors import UsageError
-from daylum.trace.camera import primary_rays
 from daylum.trace.view import (
     View,
     parse_view_line,

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 import daylum
+from daylum.drivers.image import render
 from daylum.picture import read_picture
-from daylum.trace.camera import render
 from daylum.trace.view import resolution, view_from_args
 
 pytestmark = pytest.mark.radiance
@@ -102,7 +102,7 @@ def test_radiance_picture_matches_rpict(radiance, room):
 
 def test_picture_without_cache_matches_rpict(radiance, room, monkeypatch):
     """--cache off: every path traced in full."""
-    import daylum.trace.camera as cam
+    import daylum.drivers.image as cam
 
     real = cam.render
 
@@ -120,7 +120,7 @@ def test_irradiance_picture_matches_rpict_i(radiance, room):
 
 def test_same_seed_same_picture_any_workers(room):
     """Chunks are fixed and seeded by (seed, chunk): 1 and 2 workers give identical pixels."""
-    import daylum.trace.camera as cam
+    import daylum.drivers.image as cam
 
     scene = daylum.load(room / "room.rad")
     view = _view()

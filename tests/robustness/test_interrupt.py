@@ -1,4 +1,4 @@
-"""One signal policy for every process pool (daylum.trace.pool): Ctrl-C ends a run with exit
+"""One signal policy for every process pool (daylum.drivers.pool): Ctrl-C ends a run with exit
 130 and 'daylum: interrupted', workers gone, no worker traceback, the old output intact."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from daylum.trace.pool import worker_count
+from daylum.drivers.pool import worker_count
 
 from .conftest import ROOM, env
 
@@ -88,7 +88,7 @@ def test_never_more_workers_than_tasks():
 
 def test_workers_64_on_two_sensors_starts_two(monkeypatch):
     import daylum
-    import daylum.trace.pool as pool
+    import daylum.drivers.pool as pool
 
     started = []
     real = pool.start_pool

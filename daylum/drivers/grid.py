@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from daylum.trace.result import GridResult, RadianceResult
+from daylum.drivers.result import GridResult, RadianceResult
 from daylum.trace.settings import make_settings
 from daylum.units import rgb_to_lux
 
@@ -123,7 +123,7 @@ class _Runner:
         self.pool = None
         self.ctx = ctx
         if settings.nworkers > 1:
-            from daylum.trace.pool import forks, start_pool
+            from daylum.drivers.pool import forks, start_pool
 
             args = (scene, settings)
             if forks():
@@ -149,7 +149,7 @@ class _Runner:
                               chunksize=1)
 
     def close(self, ok: bool = True):
-        from daylum.trace.pool import stop_pool
+        from daylum.drivers.pool import stop_pool
 
         stop_pool(self.pool, ok)
 
@@ -194,7 +194,7 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
     n = len(sensors)
     t0 = time.perf_counter()
     if runner is None and settings.nworkers > 1:  # never more processes than sensors
-        from daylum.trace.pool import worker_count
+        from daylum.drivers.pool import worker_count
 
         settings = replace(settings, workers=worker_count(settings.workers, n))
     runner = (runner or _Runner)(scene, settings, ctx)

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import daylum.scene
+from daylum.drivers.pool import forks
 from daylum.trace import integrator
-from daylum.trace.pool import forks
 from tests.trace.tracehelp import write_scene
 
 SCENE = """void light lamp 0 0 3 20 20 20
@@ -43,7 +43,7 @@ def builds(monkeypatch):
 
 
 def test_grid_builds_the_context_once(tmp_path, builds):
-    from daylum.trace.grid import irradiance
+    from daylum.drivers.grid import irradiance
 
     scene = daylum.scene.load(write_scene(tmp_path, SCENE))
     pts = np.column_stack([np.linspace(-2, 2, 6), np.zeros(6), np.full(6, 0.8),
@@ -55,7 +55,7 @@ def test_grid_builds_the_context_once(tmp_path, builds):
 
 
 def test_picture_builds_the_context_once(tmp_path, builds):
-    from daylum.trace import camera
+    from daylum.drivers import image as camera
 
     scene = daylum.scene.load(write_scene(tmp_path, SCENE))
     n = 2 * camera.CHUNK_RAYS + 5  # three chunks over two workers

@@ -167,11 +167,11 @@ def _supported(fn, options: dict) -> dict:
 
 def _takes_tmax(radiance_fn) -> bool:
     """Whether the tracer's radiance() clips its first segment at a per-ray ``tmax`` (the
-    public function forwards its keywords to ``daylum.trace.grid.radiance``)."""
+    public function forwards its keywords to ``daylum.drivers.grid.radiance``)."""
     if _supported(radiance_fn, {"tmax": 1}):
         return True
     try:
-        from daylum.trace.grid import radiance as grid_radiance
+        from daylum.drivers.grid import radiance as grid_radiance
     except ImportError:
         return False
     return bool(_supported(grid_radiance, {"tmax": 1}))
@@ -281,7 +281,7 @@ def _image_cache(scene, org, dirs, settings, progress=False):
     """The irradiance cache for these camera rays, or None (``cache`` "off", direct only,
     a tracer without one); a progress bar on a terminal while its records are traced."""
     try:
-        from daylum.trace.grid import image_cache
+        from daylum.drivers.grid import image_cache
     except ImportError:
         return None
     keys = ("bounces", "direct_only", "seed", "workers", "cache", "cache_accuracy")
@@ -383,7 +383,7 @@ def _context(scene, settings):
     try:
         import inspect
 
-        from daylum.trace.grid import radiance as grid_radiance
+        from daylum.drivers.grid import radiance as grid_radiance
         from daylum.trace.integrator import Context
         from daylum.trace.settings import make_settings
 
@@ -462,7 +462,7 @@ def _radiance_chunks(scene, org, dirs, tmax, settings, progress: bool):
     out_rgb, out_se, out_n = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n, dtype=np.int64)
     pool = None
     if workers > 1:
-        from daylum.trace.pool import forks, start_pool
+        from daylum.drivers.pool import forks, start_pool
 
         # built once here: forked workers inherit it instead of each building its own
         ctx = _context(scene, inner) if forks() else None
@@ -487,7 +487,7 @@ def _radiance_chunks(scene, org, dirs, tmax, settings, progress: bool):
     finally:
         if update:
             update.stop()
-        from daylum.trace.pool import stop_pool
+        from daylum.drivers.pool import stop_pool
 
         stop_pool(pool, ok)
         _WORKER.clear()

@@ -67,7 +67,7 @@ def test_record_noise_term_matches_the_spread_between_record_sets(monkeypatch):
     sequence, whose whole is better than two independent halves."""
     from dataclasses import replace
 
-    from daylum.trace import grid
+    from daylum.drivers import grid
     from daylum.trace.settings import make_settings
 
     scene, pts, _ = _case("17_radiosity_room")
@@ -90,7 +90,7 @@ def test_record_noise_term_matches_the_spread_between_record_sets(monkeypatch):
 
 
 def test_auto_cache_only_for_dense_grids():
-    from daylum.trace.grid import use_cache
+    from daylum.drivers.grid import use_cache
     from daylum.trace.settings import make_settings
 
     st = make_settings()
