@@ -175,14 +175,14 @@ def reference_hours(w, occupied, k=8):
 
 def references(scene_text, sensors, w, hours, samples, workers):
     import daylum.scene
-    import daylum.trace
+    import daylum.drivers
     from daylum.annual.sky import hour_sky_text
 
     E, S = [], []
     for h in hours:
         sc = daylum.scene.load_text(scene_text + hour_sky_text(w, int(h)),
                                     str(REPO / "scenes/office/office_ref.rad"))
-        r = daylum.trace.irradiance(sc, sensors, samples=samples, target_error=0,
+        r = daylum.drivers.irradiance(sc, sensors, samples=samples, target_error=0,
                                     workers=workers, cache="off", seed=7)
         E.append(r.lux)
         S.append(r.lux_stderr)

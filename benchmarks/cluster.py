@@ -122,6 +122,7 @@ def main() -> int:
     from distributed import Client, LocalCluster
 
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
     from daylum.cluster import dask_runner, worker
     from daylum.cluster.package import pack, rebuild
@@ -172,9 +173,9 @@ def main() -> int:
             c0 = worker_cpu(client)
             t = time.perf_counter()
             if kind == "local":
-                res = daylum.trace.irradiance(scene, s, workers=2, **kw)
+                res = daylum.drivers.irradiance(scene, s, workers=2, **kw)
             else:
-                res = daylum.trace.irradiance(scene, s, runner=runner, **kw)
+                res = daylum.drivers.irradiance(scene, s, runner=runner, **kw)
             runs[kind].append(time.perf_counter() - t)
             cpu[kind].append(worker_cpu(client) - c0)
             results.append(res)

@@ -55,12 +55,11 @@ def _rtrace():
 def _daylum(q):
     import daylum.modifiers.klems as klems
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     klems.Q_PATCH = q
     sc = daylum.scene.load(WORK / "room.rad")
     t0 = time.perf_counter()
-    r = daylum.trace.irradiance(sc, SENSORS, samples=2048, bounces=2, workers=1, seed=1,
+    r = daylum.drivers.irradiance(sc, SENSORS, samples=2048, bounces=2, workers=1, seed=1,
                                 target_error=0)
     return r.rgb[:, 1], r.rgb_stderr[:, 1], time.perf_counter() - t0
 

@@ -19,17 +19,18 @@ from tests.support.radiance_ref import run_radiance  # noqa: E402
 
 def time_daylum(work: Path, name: str, r: np.ndarray) -> float:
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
     from daylum.trace.integrator import Context
 
     sc = daylum.scene.load(work / f"{name.replace(' ', '_')}.rad")
     ctx = Context(sc)
-    daylum.trace.radiance(sc, r[:1000, :3], r[:1000, 3:], ctx=ctx, samples=1,
+    daylum.drivers.radiance(sc, r[:1000, :3], r[:1000, 3:], ctx=ctx, samples=1,
                           direct_only=True)
     best = np.inf
     for _ in range(3):
         t = time.perf_counter()
-        daylum.trace.radiance(sc, r[:, :3], r[:, 3:], ctx=ctx, samples=1, direct_only=True)
+        daylum.drivers.radiance(sc, r[:, :3], r[:, 3:], ctx=ctx, samples=1, direct_only=True)
         best = min(best, time.perf_counter() - t)
     return best
 

@@ -2,7 +2,7 @@
 """Validation suite: daylum and real rtrace against closed-form answers, side by side.
 
 For every case folder (scenes/validation/*, plus the shared sample cases if present) this
-runs daylum with its default settings (in-process, ``daylum.trace.irradiance``) and real
+runs daylum with its default settings (in-process, ``daylum.drivers.irradiance``) and real
 ``oconv`` + ``rtrace -I`` with the case's verified settings from case.toml (replicated
 ``repeat`` times, the spread of the replicas giving rtrace's standard error), and writes one
 row per sensor: expected lux, daylum lux, relative error, daylum's reported standard error,
@@ -85,11 +85,10 @@ def find_cases(selectors) -> list[Case]:
 def run_daylum(case: Case, **settings):
     """daylum with the given settings (default: its defaults); (lux, stderr, seconds)."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     t0 = time.perf_counter()
     scene = daylum.scene.load(case.dir / "scene.rad")
-    res = daylum.trace.irradiance(scene, case.sensors, **settings)
+    res = daylum.drivers.irradiance(scene, case.sensors, **settings)
     return res.lux, res.lux_stderr, time.perf_counter() - t0
 
 

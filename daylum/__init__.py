@@ -4,7 +4,7 @@ The Python entry points mirror the command line::
 
     import daylum
     scene = daylum.load("plan.rad")            # parse + resolve (daylum.scene)
-    result = daylum.irradiance(scene, points)  # sensor grid (daylum.trace)
+    result = daylum.irradiance(scene, points)  # sensor grid (daylum.drivers)
 """
 
 __version__ = "0.1.0"
@@ -18,7 +18,7 @@ def load(*paths, **options):
 
 
 def irradiance(scene, sensors, **settings):
-    """Irradiance at sensor points (see daylum.trace.irradiance)."""
-    from daylum.trace import irradiance as _irradiance
+    """Irradiance at sensor points (see daylum.drivers.irradiance)."""
+    from daylum.drivers import irradiance as _irradiance
 
     return _irradiance(scene, sensors, **settings)

@@ -126,13 +126,15 @@ class _Coefficients:
         return self.g / np.maximum(self.cnt, 1)[:, :, None, None]
 
 
-def _trace_block(runner, rows, settings, probe, nworkers, progress, t0):
-    """Passes over rows (k, 6) until each sensor's annual check value reaches the target
-    error (see ``daylum.drivers.grid._passes``); returns the block's _Coefficients."""
-    from daylum.drivers.grid import _chunks
+def _trace_block(runner, rows, settings, st, probe, progress, t0):
+    """Passes over rows (k, 6) of the basis stage st until each sensor's annual check value
+    reaches the target error (see ``daylum.drivers.passes``); returns the block's
+    _Coefficients."""
+    from daylum.drivers.coefficients import Coefficients
+    from daylum.drivers.passes import chunks
 
     n = len(rows)
-    st = settings.stage
+    job = Coefficients(settings, st)
     acc = _Coefficients(n, st.bins.n + (st.sun_bins.n if st.sun_bins is not None else 0))
     first = -(-max(GROUPS, -(-settings.samples // settings.batch)) // GROUPS) * GROUPS
     cap = max(first, settings.max_samples // settings.batch)
@@ -140,8 +142,8 @@ def _trace_block(runner, rows, settings, probe, nworkers, progress, t0):
     npass, done = first, 0
     while len(active):
         passes = np.arange(done, done + npass)
-        tasks = [(c, passes) for c in _chunks(active, npass, settings, nworkers)]
-        for (idx, _), r in zip(tasks, runner.run(rows, tasks)):
+        tasks = [(c, passes) for c in chunks(active, npass, settings, runner.nworkers)]
+        for (idx, _), r in zip(tasks, runner.map(job, rows, tasks)):
             acc.add(idx, passes, r, settings.batch, probe)
             if progress is not None:
                 progress(len(idx) * npass)
@@ -158,21 +160,17 @@ def _trace_block(runner, rows, settings, probe, nworkers, progress, t0):
     return acc
 
 
-def _sun_rays(run, rows, settings, dirs) -> np.ndarray:
+def _sun_rays(run, rows, settings, st, dirs) -> np.ndarray:
     """Direct-sun factors (h, k) of sensors rows (k, 6) for sun directions dirs (h, 3)
     (``daylum.trace.basis.sun_transmittance``), run as tasks of the runner."""
-    from daylum.drivers.grid import CHUNK_LANES
+    from daylum.drivers.coefficients import Coefficients
+    from daylum.drivers.passes import CHUNK_LANES
 
     per = max(1, CHUNK_LANES // max(1, 9 * len(dirs)) * 16)
-    nw = getattr(run, "nworkers", settings.nworkers)
-    per = max(1, min(per, -(-len(rows) // (2 * nw))))
+    per = max(1, min(per, -(-len(rows) // (2 * run.nworkers))))
     tasks = [(np.arange(a, min(len(rows), a + per)), np.zeros(1, np.int64))
              for a in range(0, len(rows), per)]
-    run.settings = replace(settings, stage=replace(settings.stage, sun=dirs))
-    try:
-        parts = list(run.run(rows, tasks))
-    finally:
-        run.settings = settings
+    parts = list(run.map(Coefficients(settings, replace(st, sun=dirs)), rows, tasks))
     return np.concatenate(parts, axis=1) if parts else np.zeros((len(dirs), 0), np.float32)
 
 
@@ -217,14 +215,14 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
 
     scene (and shade) : resolved scenes *with* the basis sky (see :func:`prepare`);
     progress(done, total) : optional; runners : optional list, per scene (the open one, then
-    shade), of ``make(settings)`` returning the object that runs chunk tasks (e.g. a
-    ``daylum.cluster.dask_runner`` factory bound to the scene as loaded: a cluster worker
-    builds the basis sky itself); default this process or a local pool. out_dir : a folder
-    for the hourly arrays as memory-mapped .npy files when they are large (``hourly_array``).
-    kw : tracer
-    settings (samples, target_error, max_samples, time_limit, seed, workers, bounces).
+    shade), of ``make(settings)`` returning the runner (``daylum.drivers.runner``) of the
+    chunk tasks (e.g. a ``daylum.cluster.dask_runner`` factory bound to the scene as loaded:
+    a cluster worker builds the basis sky itself); default this process or a local pool.
+    out_dir : a folder for the hourly arrays as memory-mapped .npy files when they are large
+    (``hourly_array``). kw : tracer settings (samples, target_error, max_samples,
+    time_limit, seed, workers, bounces).
     """
-    from daylum.drivers.grid import _Runner
+    from daylum.drivers.runner import LocalRunner
     from daylum.trace.integrator import Context
     from daylum.trace.settings import make_settings
 
@@ -243,7 +241,8 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
     batch = max(1, base.samples // (2 * GROUPS))
     bins = SkyBins(sky_mf)
     pool = _Pool(bins, sun_mf)
-    settings = replace(base, cache="off", batch=batch, stage=Stage(bins, sun_bins=pool.coarse))
+    settings = replace(base, cache="off", batch=batch)
+    stage = Stage(bins, sun_bins=pool.coarse)
     skies = hourly_skies(weather, bins, ground_reflectance)
     H, n = len(skies.up), len(sensors)
     on = np.flatnonzero(skies.up)
@@ -260,14 +259,14 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
     # direct sun: the sun rays of every sensor and sunny hour (the open scene's), as tasks
     sun_lux = skies.sun_lux[sunny, None].astype(np.float32)
     direct = hourly_array((H, n), out_dir)
-    run = runners[0](settings) if runners else _Runner(scenes[0], settings, ctxs[0])
+    run = runners[0](settings) if runners else LocalRunner(scenes[0], settings, ctxs[0])
     try:
         for a in range(0, n, BLOCK):
             rows = sensors[a:a + BLOCK]
-            direct[sunny, a:a + BLOCK] = _sun_rays(run, rows, settings, skies.sun_dir[sunny]) \
-                * sun_lux
+            direct[sunny, a:a + BLOCK] = _sun_rays(run, rows, settings, stage,
+                                                   skies.sun_dir[sunny]) * sun_lux
     except BaseException:
-        run.close()
+        run.close(False)
         raise
     shaded = np.zeros(H, bool)
     if shade is not None:
@@ -293,12 +292,12 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
         pos = np.searchsorted(on, use)
         lit = np.intersect1d(sunny, use)
         if si > 0:
-            run = runners[si](settings) if runners else _Runner(sc, settings, ctx)
-        nworkers = getattr(run, "nworkers", settings.nworkers)
+            run = runners[si](settings) if runners else LocalRunner(sc, settings, ctx)
+        ok = False
         try:
             for a in range(0, n, BLOCK):
                 rows = sensors[a:a + BLOCK]
-                acc = _trace_block(run, rows, settings, probe, nworkers, step, t0)
+                acc = _trace_block(run, rows, settings, stage, probe, step, t0)
                 samples[a:a + BLOCK] = np.maximum(samples[a:a + BLOCK], acc.nb * batch)
                 C = acc.means()  # (G, k, 2, nb + ncoarse)
                 if np.any(C):
@@ -315,13 +314,14 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
                 if si == 0:
                     sun_part = direct[lit, a:a + BLOCK]
                 else:
-                    sun_part = _sun_rays(run, rows, settings, skies.sun_dir[lit]) * \
+                    sun_part = _sun_rays(run, rows, settings, stage, skies.sun_dir[lit]) * \
                         skies.sun_lux[lit, None].astype(np.float32)
                 mean[np.searchsorted(use, lit)] += sun_part
                 illum[use, a:a + BLOCK] = mean
                 err[use, a:a + BLOCK] = (E.std(axis=0, ddof=1) / np.sqrt(GROUPS)).T
+            ok = True
         finally:
-            run.close()
+            run.close(ok)
     warns = []
     if zero and not any(np.any(direct[h]) for h in sunny):
         warns.append("no daylight reaches any sensor: the scene has no opening to the sky "

@@ -2,11 +2,11 @@
 
     from daylum.cluster import dask_runner
     runner = dask_runner(scheduler="tcp://10.0.0.5:8786", paths=["floor.rad", "sky.rad"])
-    res = daylum.trace.irradiance(scene, sensors, runner=runner, samples=512)
+    res = daylum.drivers.irradiance(scene, sensors, runner=runner, samples=512)
 
 ``package``: the scene as its resolved files keyed by content hash, rebuilt on workers;
 ``worker``: the worker-side scene cache and the chunk task; ``runner``: DaskRunner (the
-``run``/``close`` interface of daylum.drivers.grid's local runner), ChunkError. dask is
+runner protocol of ``daylum.drivers.runner``), ChunkError. dask is
 imported only when a runner is made. See docs/cluster.md.
 """
 
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 
 def dask_runner(client=None, **kw):
-    """A runner factory for daylum.trace.irradiance (see daylum.cluster.runner.dask_runner)."""
+    """A runner factory for daylum.drivers.irradiance (see daylum.cluster.runner.dask_runner)."""
     from daylum.cluster.runner import dask_runner as _make
 
     return _make(client, **kw)

@@ -1,13 +1,14 @@
 """Sensor chunks on a dask.distributed cluster, with the interface of the local runner.
 
-``daylum.trace.irradiance(scene, sensors, runner=dask_runner(...))`` drives the passes as a
-local run does; ``DaskRunner.run(sensors, tasks)`` sends each chunk (its sensor rows, their
-indices, the pass numbers, the settings) to the cluster and yields the chunks' batch sums in
-task order as they arrive, so progress follows completed chunks. The scene travels once per
-worker as a dependency (a ScenePackage held by one small task, recomputed by dask if the
-worker holding it is lost). Lost workers cost only their chunks: dask recomputes them
-elsewhere; ``retries`` re-runs chunks that raised unexpected errors. A chunk that fails
-raises ChunkError naming its sensors, and nothing is written.
+``daylum.drivers.irradiance(scene, sensors, runner=dask_runner(...))`` drives the passes as
+a local run does; ``DaskRunner`` implements the runner protocol of
+``daylum.drivers.runner``: ``map(job, rows, tasks)`` sends each chunk (the job, its rows,
+their indices, the task's value) to the cluster and yields the chunks' results in task order
+as they arrive, so progress follows completed chunks. The scene travels once per worker as a
+dependency (a ScenePackage held by one small task, recomputed by dask if the worker holding
+it is lost). Lost workers cost only their chunks: dask recomputes them elsewhere;
+``retries`` re-runs chunks that raised unexpected errors. A chunk that fails raises
+ChunkError naming its sensors, and nothing is written.
 """
 
 from __future__ import annotations
@@ -74,7 +75,7 @@ def connect(address: str, timeout: float | None = None):
 
 
 class DaskRunner:
-    """Runs chunk tasks on a dask cluster: ``run(sensors, tasks)`` -> batch sums per task.
+    """Runs chunk tasks on a dask cluster (the runner protocol of ``daylum.drivers.runner``).
 
     ``nworkers`` (threads of the cluster) sets how finely the driver cuts chunks.
     """
@@ -84,7 +85,6 @@ class DaskRunner:
         from daylum.cluster.worker import hold
 
         self.client = client
-        self.settings = settings
         self.package = package
         self.retries = int(retries)
         self.own_client = own_client
@@ -100,18 +100,18 @@ class DaskRunner:
         self.nworkers = max(1, sum(client.nthreads().values()))
         self._pkg = client.submit(hold, package, key=f"daylum-scene-{package.key}", pure=False)
 
-    def run(self, sensors, tasks):
-        """Batch sums (len(idx), len(passes), 3) per task (idx, passes), yielded in order."""
+    def map(self, job, rows, tasks):
+        """``job``'s result per task (idx, value), yielded in task order."""
         from daylum.cluster.worker import run_chunk
 
         self.calls += 1
         keys = [f"daylum-chunk-{self.run_id}-{self.calls}-{k}" for k in range(len(tasks))]
         futs = self.client.map(
-            run_chunk, [self._pkg] * len(tasks), [sensors[i] for i, _ in tasks],
-            [np.asarray(i, dtype=np.int64) for i, _ in tasks], [p for _, p in tasks],
-            [self.settings] * len(tasks), key=keys, retries=self.retries, pure=False)
+            run_chunk, [self._pkg] * len(tasks), [job] * len(tasks),
+            [rows[i] for i, _ in tasks], [np.asarray(i, dtype=np.int64) for i, _ in tasks],
+            [p for _, p in tasks], key=keys, retries=self.retries, pure=False)
         self._live = futs
-        return self._ordered(futs, tasks, sensors)
+        return self._ordered(futs, tasks, rows)
 
     def _ordered(self, futs, tasks, sensors):
         from distributed import as_completed
@@ -191,7 +191,7 @@ class DaskRunner:
 
 def dask_runner(client=None, *, scheduler: str | None = None, paths=(),
                 allow_exec: bool = False, search_path=None, retries: int = 2, package=None):
-    """A runner factory for ``daylum.trace.irradiance(..., runner=...)`` using dask.
+    """A runner factory for ``daylum.drivers.irradiance(..., runner=...)`` using dask.
 
     Give a ``client`` (distributed.Client) or a ``scheduler`` address; ``paths``,
     ``allow_exec`` and ``search_path`` are what the scene was loaded with (its files are

@@ -1,10 +1,10 @@
 """Worker side: the scene built once per worker process (cached by content hash), chunks.
 
 ``run_chunk`` is the dask task. The first chunk of a scene on a worker process writes the
-package's files to a private folder, rebuilds the Scene and the tracer context exactly as a
-local worker does (``daylum.drivers.grid._worker_init``) and keeps it; later chunks of the same
-scene (same hash) reuse it. The chunk itself is ``daylum.drivers.grid._sensor_chunk``, the
-function local runs use, so the numbers are the same bits.
+package's files to a private folder, rebuilds the Scene and keeps it with its tracing
+context in a ``daylum.drivers.runner.Worker``, the per-worker state of local runs; later
+chunks of the same scene (same hash) reuse it. The chunk itself is the driver's job (the
+object local runs call), so the numbers are the same bits.
 """
 
 from __future__ import annotations
@@ -31,8 +31,8 @@ _ROOT_LOCK = threading.Lock()
 
 
 class _Entry:
-    def __init__(self, ctx, root: Path):
-        self.ctx = ctx
+    def __init__(self, worker, root: Path):
+        self.worker = worker  # daylum.drivers.runner.Worker: the scene and its context
         self.root = root
         self.lock = threading.Lock()  # one chunk at a time on a context
 
@@ -87,17 +87,10 @@ def _tune_malloc() -> None:
         pass
 
 
-def _new_context(scene, settings):
-    """The tracer context built as a local pool worker builds it."""
-    from daylum.drivers import grid
-
-    grid._worker_init(scene, settings)
-    return grid._W.pop("ctx")
-
-
-def entry(pkg, settings) -> _Entry:
+def entry(pkg) -> _Entry:
     """The cached context of ``pkg`` in this process, built on first use."""
     from daylum.cluster.package import rebuild
+    from daylum.drivers.runner import Worker
 
     folder = folder_of(pkg)
     with _LOCK:
@@ -107,7 +100,7 @@ def entry(pkg, settings) -> _Entry:
             return e
         try:
             scene = rebuild(pkg, folder)
-            e = _Entry(_new_context(scene, settings), folder)
+            e = _Entry(Worker(scene), folder)
         except BaseException:
             shutil.rmtree(folder, True)
             raise
@@ -125,26 +118,22 @@ def hold(pkg):
     return pkg
 
 
-def run_chunk(pkg, rows, idx, passes, settings):
-    """("ok", batch sums (len(idx), len(passes), 3)) or ("error", details) for one chunk.
+def run_chunk(pkg, job, rows, idx, arg):
+    """("ok", the job's result) or ("error", details) for one chunk (``job(worker, rows, idx,
+    arg)``, see ``daylum.drivers.runner``).
 
-    rows : (len(idx), 6) the chunk's sensors; idx : (k,) int their indices in the whole grid
+    rows : (len(idx), ...) the chunk's rows; idx : (k,) int their indices in the whole set
     (the random streams are keyed by them). Errors daylum reports (bad scene, function file
     errors) come back as values, since retrying them cannot help; anything else raises and is
     retried by dask.
     """
-    from daylum.drivers.grid import _sensor_chunk
     from daylum.errors import DaylumError
 
     idx = np.asarray(idx, dtype=np.int64)
     try:
-        e = entry(pkg, settings)
-        # Rows at their grid indices; np.empty only touches the pages of these rows.
-        full = np.empty((int(idx.max()) + 1, 6))
-        full[idx] = rows
-        with e.lock:
-            e.ctx.rr_depth = settings.rr_depth
-            out = _sensor_chunk(e.ctx, full, idx, np.asarray(passes), settings)
+        e = entry(pkg)
+        with e.lock:  # one chunk at a time on a context
+            out = job(e.worker, rows, idx, arg)
         STATS["chunks"] += 1
         return ("ok", out)
     except DaylumError as err:

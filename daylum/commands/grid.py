@@ -104,6 +104,7 @@ def run(args) -> int:
             raise UsageError("give --points FILE or pipe sensor points on standard input")
         sensors = read_points(sys.stdin)
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
     from daylum.sky.checks import number_warnings
     from daylum.sky.record import SkyRecord, sky_record
@@ -149,7 +150,7 @@ def run(args) -> int:
         print(f"daylum grid: warning: {w}", file=sys.stderr)
     progress, bar = _progress_bar(len(sensors))
     try:
-        res = daylum.trace.irradiance(scene, sensors, progress=progress, **settings)
+        res = daylum.drivers.irradiance(scene, sensors, progress=progress, **settings)
     finally:
         if bar is not None:
             bar.stop()

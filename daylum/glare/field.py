@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from daylum.drivers.image import view_rays
+from daylum.drivers.rays import view_rays
 from daylum.errors import DataError
 from daylum.trace.view import TYPES, View, parse_view_line
 from daylum.units import rgb_to_lux

@@ -1,28 +1,10 @@
-"""The tracer: irradiance at sensor grids and radiance along camera rays.
+"""The path tracer: a wavefront integrator over a scene's geometry, materials and lights.
 
-    res = daylum.trace.irradiance(scene, sensors, **settings)    # GridResult
-    res = daylum.trace.radiance(scene, org, dirs, **settings)    # RadianceResult
+    ctx = daylum.trace.integrator.Context(scene)
+    est = trace_sensors(ctx, P, N, keys, settings)     # one irradiance estimate per lane
+    est = trace_rays(ctx, org, dirs, keys, settings)   # one radiance estimate per lane
 
-Settings (see ``daylum.trace.settings.Settings``): bounces, samples, target_error,
-time_limit, seed, workers, direct_only. The same seed gives the same numbers for any number
-of workers. Heavy modules are imported on first use.
+It imports nothing above itself: sensor grids, pictures, passes, process pools and the
+irradiance cache's stages are the drivers' (``daylum.drivers``), whose ``irradiance`` and
+``radiance`` are the public entry points.
 """
-
-from __future__ import annotations
-
-
-def irradiance(scene, sensors, progress=None, **settings):
-    """Irradiance (W/m^2, lux) with standard errors at sensors (n, 6) x y z dx dy dz."""
-    from daylum.drivers.grid import irradiance as _irr
-
-    return _irr(scene, sensors, progress=progress, **settings)
-
-
-def radiance(scene, org, dirs, **settings):
-    """Radiance (n, 3) W/sr/m^2 with standard errors along rays org, dirs (n, 3)."""
-    from daylum.drivers.grid import radiance as _rad
-
-    return _rad(scene, org, dirs, **settings)
-
-
-__all__ = ["irradiance", "radiance"]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, fields, replace
 
 from daylum.errors import UsageError
 
@@ -30,10 +30,9 @@ class Settings:
     rr_depth : bounces before Russian roulette starts.
     cache : "auto", "on" or "off": the indirect-irradiance cache of sensor grids
         and pictures (``daylum.trace.cache``; auto: on for pictures and for grids of
-        ``cache.AUTO_SENSORS`` sensors or more, see ``grid.use_cache``).
+        ``daylum.drivers.cache.AUTO_SENSORS`` sensors or more, see its ``use_cache``).
     cache_accuracy : the cache's Radiance-style accuracy (like -aa): a record serves points
         within this fraction of its mean distance to the surfaces around it.
-    stage : internal, the grid stage a worker task runs (``daylum.trace.cache.Stage``).
     """
 
     bounces: int = 1000
@@ -48,7 +47,6 @@ class Settings:
     rr_depth: int = 3
     cache: str = "auto"
     cache_accuracy: float = 0.2
-    stage: object = field(default=None, compare=False, repr=False)
 
     def checked(self) -> Settings:
         """These settings after validation; raises UsageError for impossible values."""
@@ -75,12 +73,12 @@ class Settings:
         return self.workers or (os.cpu_count() or 1)
 
     def as_dict(self) -> dict:
-        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "stage"}
+        return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
 def make_settings(**kw) -> Settings:
     """Settings from keyword arguments (unknown names raise UsageError)."""
-    names = set(Settings.__dataclass_fields__) - {"stage"}
+    names = set(Settings.__dataclass_fields__)
     bad = set(kw) - names
     if bad:
         raise UsageError(f"unknown tracer setting(s): {', '.join(sorted(bad))}")

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import daylum.scene
+import daylum.drivers
 import daylum.trace
 from daylum.annual.sky import SUN_OMEGA, hour_sky, hour_sky_text, hourly_skies, perez_radiance
 from daylum.annual.trace import annual_trace, prepare
@@ -75,7 +76,7 @@ def test_hours_agree_with_grid_under_each_hours_sky():
     assert np.all(res.illuminance[3] == 0) and np.all(res.direct_sun[3] == 0)
     for h in range(3):
         sc = daylum.scene.load_text(room() + hour_sky_text(w, h), "room.rad")
-        ref = daylum.trace.irradiance(sc, SENSORS, samples=1024, target_error=0, workers=1,
+        ref = daylum.drivers.irradiance(sc, SENSORS, samples=1024, target_error=0, workers=1,
                                       cache="off")
         a, se = res.illuminance[h], res.stderr[h]
         assert np.all(se > 0)

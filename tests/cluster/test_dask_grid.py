@@ -14,16 +14,15 @@ FAST = dict(samples=32, bounces=1, seed=11, target_error=0)
 
 
 def _local(scene, s, **kw):
-    import daylum.trace
-
-    return daylum.trace.irradiance(scene, s, workers=1, **kw)
+    import daylum.drivers
+    return daylum.drivers.irradiance(scene, s, workers=1, **kw)
 
 
 def _cluster(client, scene, path, s, progress=None, **kw):
-    import daylum.trace
+    import daylum.drivers
     from daylum.cluster import dask_runner
 
-    return daylum.trace.irradiance(scene, s, progress=progress,
+    return daylum.drivers.irradiance(scene, s, progress=progress,
                                    runner=dask_runner(client, paths=[path]), **kw)
 
 
@@ -145,7 +144,7 @@ def test_no_shared_files_needed(dask_client, room, tmp_path):
     import shutil
 
     import daylum.scene
-    import daylum.trace
+    import daylum.drivers
     from daylum.cluster import dask_runner
     from daylum.cluster.package import pack
 
@@ -157,7 +156,7 @@ def test_no_shared_files_needed(dask_client, room, tmp_path):
     ref = _local(scene, s, **FAST)
     pkg = pack(scene, [path])
     shutil.rmtree(moved)
-    got = daylum.trace.irradiance(scene, s, runner=dask_runner(dask_client, package=pkg),
+    got = daylum.drivers.irradiance(scene, s, runner=dask_runner(dask_client, package=pkg),
                                   **FAST)
     _same(ref, got)
 
@@ -167,7 +166,7 @@ def test_unexpected_worker_error_is_retried_then_reported(dask_client, room):
     on the worker) is retried by dask, then reported with the chunk's sensors, the exception
     and where it happened."""
     import daylum.scene
-    import daylum.trace
+    import daylum.drivers
     from daylum.cluster import ChunkError, dask_runner
     from daylum.cluster.package import pack
 
@@ -176,7 +175,7 @@ def test_unexpected_worker_error_is_retried_then_reported(dask_client, room):
     pkg.blobs.pop(next(iter(pkg.blobs)))
     object.__setattr__(pkg, "key", "broken" + pkg.key[6:])
     with pytest.raises(ChunkError) as ei:
-        daylum.trace.irradiance(scene, room_sensors(2), runner=dask_runner(
+        daylum.drivers.irradiance(scene, room_sensors(2), runner=dask_runner(
             dask_client, package=pkg, retries=1), **FAST)
     msg = str(ei.value)
     assert re.match(r"sensors? \d+(-\d+)? of 4 \(first at ", msg)

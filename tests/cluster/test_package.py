@@ -33,18 +33,18 @@ def test_rebuild_without_the_original_files(room, tmp_path):
     """The package alone rebuilds the scene after the original folder is gone, and the
     rebuilt scene gives the same numbers bit for bit."""
     import daylum.scene
-    import daylum.trace
+    import daylum.drivers
     from daylum.cluster.package import pack, rebuild
 
     scene = daylum.scene.load(room)
     pkg = pack(scene, [room])
     s = room_sensors(3)
-    a = daylum.trace.irradiance(scene, s, samples=16, bounces=1, workers=1, seed=5,
+    a = daylum.drivers.irradiance(scene, s, samples=16, bounces=1, workers=1, seed=5,
                                 target_error=0)
     shutil.rmtree(room.parent)
     other = rebuild(pkg, tmp_path / "elsewhere")
     assert all(str(p).startswith(str(tmp_path / "elsewhere")) for p in other.files)
-    b = daylum.trace.irradiance(other, s, samples=16, bounces=1, workers=1, seed=5,
+    b = daylum.drivers.irradiance(other, s, samples=16, bounces=1, workers=1, seed=5,
                                 target_error=0)
     assert np.array_equal(a.rgb, b.rgb)
 

@@ -13,7 +13,7 @@ from tests.cluster.conftest import room_sensors, start_cluster
 
 def test_killed_worker_loses_nothing(room, monkeypatch):
     import daylum.scene
-    import daylum.trace
+    import daylum.drivers
     from daylum.cluster import dask_runner
     from daylum.drivers import grid
 
@@ -21,7 +21,7 @@ def test_killed_worker_loses_nothing(room, monkeypatch):
     s = room_sensors(6)
     kw = dict(samples=32, bounces=1, seed=3, target_error=0)
     monkeypatch.setattr(grid, "CHUNK_LANES", 2 * 64)  # 2 sensors per chunk: 18 chunks
-    ref = daylum.trace.irradiance(scene, s, workers=1, **kw)
+    ref = daylum.drivers.irradiance(scene, s, workers=1, **kw)
     cluster, client = start_cluster()
     try:
         before = client.run(os.getpid)
@@ -33,7 +33,7 @@ def test_killed_worker_loses_nothing(room, monkeypatch):
             if len(seen) == 1:  # the first chunk is in: kill a worker while others run
                 os.kill(victim, signal.SIGKILL)
 
-        got = daylum.trace.irradiance(scene, s, progress=progress,
+        got = daylum.drivers.irradiance(scene, s, progress=progress,
                                       runner=dask_runner(client, paths=[room]), **kw)
         after = client.run(os.getpid, on_error="ignore")  # a dead worker may still be listed
         redone = client.run_on_scheduler(_interrupted_chunks)

@@ -1,4 +1,5 @@
-"""The irradiance cache of dense grids (daylum.trace.cache) against closed forms and full paths,
+"""The irradiance cache of dense grids (daylum.drivers.cache, daylum.trace.cache) against closed
+forms and full paths,
 and the projected-solid-angle portal sampling it relies on (daylum.lights.distant.Portals)."""
 
 from __future__ import annotations
@@ -8,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import daylum.drivers
 import daylum.scene
-import daylum.trace
-from daylum.trace import cache
+from daylum.drivers import cache
 
 ROOT = Path(__file__).resolve().parents[2]
 VAL = ROOT / "scenes" / "validation"
@@ -29,7 +30,7 @@ def test_cache_meets_closed_forms(name):
     """Cache on: the radiosity room (independent patch radiosity) and the 0.8 furnace
     (E = pi L (r/R)^2 / (1 - rho (1 - (r/R)^2)) plus the direct term) within 2 % + 3 sigma."""
     scene, pts, exp = _case(name)
-    res = daylum.trace.irradiance(scene, pts, cache="on", samples=256, workers=1)
+    res = daylum.drivers.irradiance(scene, pts, cache="on", samples=256, workers=1)
     assert res.settings["cache_records"] > 0
     dev = np.abs(res.lux - exp)
     assert np.all(dev <= 0.02 * exp + 3 * res.lux_stderr), (res.lux, exp, res.lux_stderr)
@@ -40,9 +41,9 @@ def test_cache_agrees_with_full_paths_on_office():
     combined sigma at every sensor, and the cache's records really served the sensors."""
     scene = daylum.scene.load(ROOT / "scenes" / "office" / "office.rad")
     pts = np.loadtxt(ROOT / "sensors" / "office.pts")[::6]
-    on = daylum.trace.irradiance(scene, pts, cache="on", samples=256, target_error=0,
+    on = daylum.drivers.irradiance(scene, pts, cache="on", samples=256, target_error=0,
                                  workers=1)
-    off = daylum.trace.irradiance(scene, pts, cache="off", samples=2048, target_error=0,
+    off = daylum.drivers.irradiance(scene, pts, cache="off", samples=2048, target_error=0,
                                   workers=1)
     sig = np.hypot(on.lux_stderr, off.lux_stderr)
     assert np.all(np.abs(on.lux - off.lux) <= 0.03 * off.lux + 3 * sig), (on.lux, off.lux)
@@ -51,8 +52,8 @@ def test_cache_agrees_with_full_paths_on_office():
 
 def test_cache_same_numbers_for_any_worker_count():
     scene, pts, _ = _case("17_radiosity_room")
-    a = daylum.trace.irradiance(scene, pts, cache="on", samples=64, target_error=0, workers=1)
-    b = daylum.trace.irradiance(scene, pts, cache="on", samples=64, target_error=0, workers=2)
+    a = daylum.drivers.irradiance(scene, pts, cache="on", samples=64, target_error=0, workers=1)
+    b = daylum.drivers.irradiance(scene, pts, cache="on", samples=64, target_error=0, workers=2)
     assert np.array_equal(a.lux, b.lux)
     assert np.array_equal(a.lux_stderr, b.lux_stderr)
 
@@ -65,23 +66,20 @@ def test_record_noise_term_matches_the_spread_between_record_sets(monkeypatch):
     The prediction is conservative by about 2x (measured 0.55 over 16 record sets): a record's
     variance comes from the spread of its batches, and its paths follow one low-discrepancy
     sequence, whose whole is better than two independent halves."""
-    from dataclasses import replace
-
-    from daylum.drivers import grid
+    from daylum.drivers.passes import SensorPaths, passes
+    from daylum.drivers.runner import LocalRunner
     from daylum.trace.settings import make_settings
 
     scene, pts, _ = _case("17_radiosity_room")
     monkeypatch.setattr(cache, "RECORD_SAMPLES", 8)
     monkeypatch.setattr(cache, "RECORD_MAX", 8)
     st = make_settings(samples=64, target_error=0, workers=1, cache="on")
-    runner = grid._Runner(scene, st)
+    runner = LocalRunner(scene, st)
     vals, pred = [], []
     for k in range(6):
         monkeypatch.setattr(cache, "SEED_RECORD", 0x5EED_0003 + 7919 * k)
-        c = cache.build(runner, pts, st, 1)
-        gs = replace(st, stage=cache.Stage("gather", c))
-        runner.settings = gs
-        acc = grid._passes(runner, pts, gs, 1)
+        c = cache.build(runner, pts, st)
+        acc = passes(runner, pts, SensorPaths(st, c))
         vals.append(acc.lux)
         pred.append(acc.var_cache_lux)
     emp = np.var(np.array(vals), axis=0, ddof=1)
@@ -90,7 +88,7 @@ def test_record_noise_term_matches_the_spread_between_record_sets(monkeypatch):
 
 
 def test_auto_cache_only_for_dense_grids():
-    from daylum.drivers.grid import use_cache
+    from daylum.drivers.cache import use_cache
     from daylum.trace.settings import make_settings
 
     st = make_settings()
@@ -152,7 +150,7 @@ def test_progress_covers_records_and_sensors():
     never beyond its total, ending at it."""
     scene, pts, _ = _case("17_radiosity_room")
     seen = []
-    res = daylum.trace.irradiance(scene, pts, cache="on", samples=64, target_error=0,
+    res = daylum.drivers.irradiance(scene, pts, cache="on", samples=64, target_error=0,
                                   workers=1, progress=lambda d, t: seen.append((d, t)))
     assert res.settings["cache_records"] > 0 and len(seen) >= 2
     done = [d for d, _ in seen]

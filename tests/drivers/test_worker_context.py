@@ -8,6 +8,7 @@ in all for a grid and for a picture on two workers, and the same numbers as one 
 from __future__ import annotations
 
 import multiprocessing as mp
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -56,6 +57,8 @@ def test_grid_builds_the_context_once(tmp_path, builds):
 
 def test_picture_builds_the_context_once(tmp_path, builds):
     from daylum.drivers import image as camera
+    from daylum.drivers.runner import LocalRunner
+    from daylum.trace.settings import make_settings
 
     scene = daylum.scene.load(write_scene(tmp_path, SCENE))
     n = 2 * camera.CHUNK_RAYS + 5  # three chunks over two workers
@@ -63,11 +66,18 @@ def test_picture_builds_the_context_once(tmp_path, builds):
     org = np.column_stack([rng.uniform(-2, 2, n), rng.uniform(-2, 2, n), np.full(n, 1.5)])
     dirs = rng.normal(size=(n, 3))
     dirs /= np.linalg.norm(dirs, axis=1)[:, None]
-    settings = {"samples": 2, "seed": 5, "target_error": 0, "bounces": 1}
-    two = camera._radiance_chunks(scene, org, dirs, np.full(n, np.inf),
-                                  dict(settings, workers=2), False)
+    settings = make_settings(samples=2, seed=5, target_error=0, bounces=1)
+    job = camera.RayPaths(settings, 5)
+
+    def chunks(workers):
+        run = LocalRunner(scene, replace(settings, workers=workers))
+        try:
+            return camera._radiance_chunks(run, job, org, dirs, np.full(n, np.inf), False)
+        finally:
+            run.close()
+
+    two = chunks(2)
     assert builds.value == 1
-    one = camera._radiance_chunks(scene, org, dirs, np.full(n, np.inf),
-                                  dict(settings, workers=1), False)
+    one = chunks(1)
     for a, b in zip(one, two):
         assert np.array_equal(a, b)

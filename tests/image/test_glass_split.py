@@ -15,7 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 import daylum
-from daylum.drivers.image import pixel_positions, render, view_rays
+from daylum.drivers.image import render
+from daylum.drivers.rays import pixel_positions, view_rays
 from daylum.materials.glass import coefficients
 from daylum.trace.view import View
 

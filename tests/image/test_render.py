@@ -7,42 +7,51 @@ view computed independently at the pixel centres, within the spread of a pixel.
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 import pytest
 
-import daylum.trace as trace
 from daylum.cli import main
-from daylum.drivers.image import pixel_positions, render, view_rays
+from daylum.drivers import image
+from daylum.drivers.image import RayPaths, render
+from daylum.drivers.rays import pixel_positions, view_rays
 from daylum.picture import read_picture
 from daylum.trace.view import View
 
 
-def _fake_radiance(scene, org, dirs, **settings):
-    fake_radiance.calls.append((org.shape, settings))
-    rgb = dirs + np.array([1.0, 2.0, 3.0])
-    return SimpleNamespace(rgb=rgb, rgb_stderr=np.full_like(rgb, 0.1))
+class _StandIn:
+    """A runner that stands in for the tracer: a camera ray's "radiance" is its direction +
+    (1, 2, 3) with stderr 0.1; the cache's probes see no diffuse surface (no records)."""
 
+    nworkers = 1
+    calls: list = []
 
-fake_radiance = _fake_radiance
-fake_radiance.calls = []
+    def __init__(self, scene, settings, ctx=None):
+        pass
+
+    def map(self, job, rows, tasks):
+        if not isinstance(job, RayPaths):
+            return iter([np.zeros((0, 7)) for _ in tasks])
+        self.calls.append((rows.shape[0], job.settings))
+        return ((rows[i, 3:6] + np.array([1.0, 2.0, 3.0]), np.full((len(i), 3), 0.1),
+                 np.full(len(i), job.settings.samples)) for i, _ in tasks)
+
+    def close(self, ok=True):
+        pass
 
 
 @pytest.fixture
 def stand_in(monkeypatch):
-    fake_radiance.calls.clear()
-    monkeypatch.setattr(trace, "radiance", fake_radiance, raising=False)
-    monkeypatch.setattr(trace, "irradiance", None, raising=False)
-    return fake_radiance
+    _StandIn.calls.clear()
+    monkeypatch.setattr(image, "local_runner", _StandIn)
+    return _StandIn
 
 
 def test_pixels_are_means_of_jittered_rays(stand_in):
     view = View(vp=(0, 0, 0), vd=(0, 1, 0), vh=60, vv=40)
     img = render(None, view, 30, 20, aa=3, samples=18, seed=4, workers=1)
     assert img.rgb.shape == (20, 30, 3)
-    ((shape, settings),) = stand_in.calls
-    assert shape == (9 * 600, 3) and settings["samples"] == 2  # 18 paths over 3 x 3 rays
+    ((rays, settings),) = stand_in.calls
+    assert rays == 9 * 600 and settings.samples == 2  # 18 paths over 3 x 3 rays
     centre = view_rays(view, *pixel_positions(30, 20)).dirs.reshape(20, 30, 3) + [1, 2, 3]
     # a pixel spans about 2 degrees: directions differ from the centre by < 0.02
     assert np.abs(img.rgb - centre).max() < 0.02
@@ -110,16 +119,6 @@ def test_cli_writes_header_and_png(stand_in, tmp_path, radiance):
     # the centre looks along +y: G = 2 + Dy = 3 (within RGBE rounding of 1/256)
     assert abs(pic.original()[20, 32, 1] - 3.0) < 3.0 / 200
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-def test_cli_missing_tracer_is_a_clear_error(monkeypatch, tmp_path, capsys):
-    monkeypatch.delattr(trace, "radiance", raising=False)
-    scene = tmp_path / "s.rad"
-    scene.write_text("void plastic w 0 0 5 .5 .5 .5 0 0\nw sphere b 0 0 4 0 5 0 1\n")
-    rc = main(["image", str(scene), "-x", "8", "-y", "8", "-o", str(tmp_path / "v.hdr")])
-    assert rc == 2
-    assert "tracer" in capsys.readouterr().err
-    assert not (tmp_path / "v.hdr").exists()
 
 
 def test_cli_bad_output_folder(stand_in, tmp_path, capsys):

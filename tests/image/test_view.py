@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from daylum.drivers.image import primary_rays
+from daylum.drivers.rays import primary_rays
 from daylum.errors import UsageError
 from daylum.trace.view import (
     View,

@@ -258,15 +258,15 @@ def test_prism_argument_errors_name_file_and_line(tmp_path):
     """Too few string arguments, or an expression the function file does not define, stop
     with the file:line of the material."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     (tmp_path / "redirect.cal").write_text(MIRROR_CAL)
     bad = [("void prism2 pm\n5 coef dx dy dz redirect.cal\n0\n1 .9\n", "at least 9"),
            ("void prism1 pm\n5 coef dx dy nosuch redirect.cal\n0\n1 .9\n", "nosuch")]
     for mat, word in bad:
         p = write_scene(tmp_path, mat + "pm polygon p\n0\n0\n9 0 0 0 1 0 0 0 1 0\n", "bad.rad")
         with pytest.raises(SceneError) as ei:
-            daylum.trace.irradiance(daylum.scene.load(p), np.array([[0.2, 0.2, -1, 0, 0, 1]]),
+            daylum.drivers.irradiance(daylum.scene.load(p), np.array([[0.2, 0.2, -1, 0, 0, 1]]),
                                     samples=4, workers=1)
         assert word in str(ei.value) and "bad.rad:1" in str(ei.value)
 

@@ -40,8 +40,7 @@ def test_camera_rays_through_and_off_patterned_glass(tmp_path, radiance, source,
     of it off the pane) agree with rtrace -ab 0 within 3 standard errors + 0.5 %, and the
     dim stripe passes 0.2 of the transmitted light but all of the reflected light."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     (tmp_path / "stripe.cal").write_text("st = if(Px, 1, 0.2);\n")
     p = write_scene(tmp_path, source + PANE)
     org = np.array([[-0.5, 0, 0], [0.5, 0, 0]])
@@ -51,7 +50,7 @@ def test_camera_rays_through_and_off_patterned_glass(tmp_path, radiance, source,
     rays = "".join(" ".join(f"{v:.9g}" for v in np.r_[o, w]) + "\n" for o, w in zip(org, d))
     ref = np.loadtxt(radiance("rtrace", "-h", "-ov", "-ab", "0", "s.oct", input=rays,
                               cwd=tmp_path).splitlines(), ndmin=2)[:, 0]
-    res = daylum.trace.radiance(daylum.scene.load(p), org, d, samples=8192, workers=1,
+    res = daylum.drivers.radiance(daylum.scene.load(p), org, d, samples=8192, workers=1,
                                 direct_only=True)
     got, err = res.rgb[:, 0], res.rgb_stderr[:, 0]
     assert np.all(np.abs(got - ref) <= 3 * err + 0.005 * ref), (got, ref, err)

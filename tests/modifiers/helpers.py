@@ -31,10 +31,9 @@ def rtrace(radiance, folder: Path, scene: str, rays: np.ndarray, *opts: str,
 def daylum_radiance(folder: Path, scene: str, rays: np.ndarray, samples=16, **kw):
     """daylum radiance (rgb (n, 3), stderr (n, 3)) for rays (n, 6), direct light only."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     sc = daylum.scene.load(folder / scene)
-    res = daylum.trace.radiance(sc, rays[:, :3], rays[:, 3:], samples=samples,
+    res = daylum.drivers.radiance(sc, rays[:, :3], rays[:, 3:], samples=samples,
                                 direct_only=True, seed=3, workers=1, **kw)
     return res.rgb, res.rgb_stderr
 

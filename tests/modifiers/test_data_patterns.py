@@ -69,10 +69,10 @@ def luminaire(tmp_path_factory, radiance):
 def test_ies2rad_luminaire_candela_closed_form_and_rtrace(luminaire, radiance):
     """ies2rad luminaire (real ies2rad): daylum lux = I cos / d^2 and = rtrace -I -ab 0."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     sc = daylum.scene.load(luminaire / "room.rad")
-    res = daylum.trace.irradiance(sc, SENSORS, samples=64, direct_only=True, seed=1,
+    res = daylum.drivers.irradiance(sc, SENSORS, samples=64, direct_only=True, seed=1,
                                   workers=1)
     expect = _closed_form(SENSORS)
     # the 0.2 m source at >= 4 m differs from a point source by < 0.6 %
@@ -84,12 +84,12 @@ def test_ies2rad_luminaire_candela_closed_form_and_rtrace(luminaire, radiance):
 
 def test_luminaire_same_numbers_on_two_workers(luminaire):
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     sc = daylum.scene.load(luminaire / "room.rad")
     kw = dict(samples=16, direct_only=True, seed=5)
-    a = daylum.trace.irradiance(sc, SENSORS, workers=1, **kw)
-    b = daylum.trace.irradiance(sc, SENSORS, workers=2, **kw)
+    a = daylum.drivers.irradiance(sc, SENSORS, workers=1, **kw)
+    b = daylum.drivers.irradiance(sc, SENSORS, workers=2, **kw)
     assert np.array_equal(a.lux, b.lux)
 
 
@@ -127,6 +127,7 @@ floor polygon fl 0 0 12 -1 -1 0  6 -1 0  6 4 0  -1 4 0
 
 def test_nan_reported_with_modifier_and_line(tmp_path):
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
     from daylum.errors import DaylumError
 
@@ -142,7 +143,7 @@ floor polygon fl 0 0 12 -1 -1 0  6 -1 0  6 4 0  -1 4 0
     sc = daylum.scene.load(tmp_path / "s.rad")
     rays = down_rays([[3.0, 1.0], [0.5, 1.0]])
     with pytest.raises(DaylumError) as ei:
-        daylum.trace.radiance(sc, rays[:, :3], rays[:, 3:], samples=1, direct_only=True)
+        daylum.drivers.radiance(sc, rays[:, :3], rays[:, 3:], samples=1, direct_only=True)
     msg = str(ei.value)
     assert "bad" in msg and "pat.cal:1" in msg, msg
 
@@ -151,13 +152,13 @@ def test_tilted_luminaire_vs_rtrace(luminaire, radiance):
     """The same ies2rad luminaire tilted and turned by !xform (the transform is appended to
     the brightdata's own xform words): its candela table turns with it, as in rtrace."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     (luminaire / "tilted.rad").write_text("!xform -rx 35 -rz 20 -t 0 0 3 lum.rad\n")
     sensors = np.array([[0, 0, 0, 0, 0, 1], [1, 0, 0, 0, 0, 1], [2, 1, 0, 0, 0, 1],
                         [0, 2, 0, 0, 0, 1], [-1, -2, 0, 0, 0, 1], [0, -1, 1, 0, 1, 0]], float)
     sc = daylum.scene.load(luminaire / "tilted.rad")
-    res = daylum.trace.irradiance(sc, sensors, samples=64, direct_only=True, seed=1,
+    res = daylum.drivers.irradiance(sc, sensors, samples=64, direct_only=True, seed=1,
                                   workers=1)
     ref = rtrace(radiance, luminaire, "tilted.rad", sensors, irradiance=True) @ \
         np.array([0.265, 0.670, 0.065]) * 179
@@ -202,8 +203,8 @@ def test_flat_luminaire_seen_edge_on_gives_no_light(tmp_path):
     not an error about an infinite value. Below the panel the light is as without the
     pattern divided by the projected area's cosine: positive and finite."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     scene = """
 void brightdata dist 4 flatcorr flat.dat source.cal src_theta 0 1 1
 dist light lum 0 0 3 100 100 100
@@ -212,7 +213,7 @@ lum polygon panel 0 0 12  -0.5 -0.5 3  -0.5 0.5 3  0.5 0.5 3  0.5 -0.5 3
     write(tmp_path, {"s.rad": scene, "flat.dat": "1\n0 180 2\n1 1\n"})
     sc = daylum.scene.load(tmp_path / "s.rad")
     sensors = np.array([[2.0, 0, 3, -1, 0, 0], [0, 0, 0, 0, 0, 1]])
-    res = daylum.trace.irradiance(sc, sensors, samples=64, direct_only=True, seed=1,
+    res = daylum.drivers.irradiance(sc, sensors, samples=64, direct_only=True, seed=1,
                                   workers=1)
     assert res.lux[0] == 0.0
     assert np.isfinite(res.lux[1]) and res.lux[1] > 0

@@ -14,8 +14,7 @@ from tests.modifiers.helpers import SUN, rtrace, write
 
 def test_patterned_and_mixed_floor_lights_sensors_by_interreflection(tmp_path, radiance):
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     scene = SUN + """
 void colorfunc tint 4 .5+.4*sin(Px) .7 .5+.4*cos(Py) .
 0 0
@@ -33,7 +32,7 @@ mix polygon fl 0 0 12 -20 -20 0  20 -20 0  20 20 0  -20 20 0
     ref = rtrace(radiance, tmp_path, "s.rad", sensors, "-ab", "1", "-aa", "0", "-ad", "4096",
                  "-lr", "2", irradiance=True)
     sc = daylum.scene.load(tmp_path / "s.rad")
-    res = daylum.trace.irradiance(sc, sensors, samples=512, bounces=1, seed=4, workers=1)
+    res = daylum.drivers.irradiance(sc, sensors, samples=512, bounces=1, seed=4, workers=1)
     tol = 4 * res.rgb_stderr + 0.03 * ref
     assert np.all(np.abs(res.rgb - ref) <= tol), (res.rgb, ref, res.rgb_stderr)
     assert np.ptp(ref[:, 2]) > 0.1 * ref[:, 2].mean()    # the mixture split shows

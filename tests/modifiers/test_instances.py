@@ -70,8 +70,7 @@ def test_patterned_glass_in_an_instance_matches_the_flat_scene(tmp_path):
     coordinates for glass too (it ran in world coordinates, giving 0.9 instead of 0.18 of
     the sky at x = 2.5)."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     write(tmp_path, {
         "pane.rad": "void brightfunc stripes 2 st stripe.cal 0 0\n"
                     "stripes glass g 0 0 3 .9 .9 .9\n"
@@ -83,7 +82,7 @@ def test_patterned_glass_in_an_instance_matches_the_flat_scene(tmp_path):
                     "void instance i 5 pane.rad -t 3 0 0 0 0\n"})
     org = np.array([[2.5, 0, 0], [3.5, 0, 0]])
     up = np.array([[0, 0, 1.0], [0, 0, 1.0]])
-    got = [daylum.trace.radiance(daylum.scene.load(tmp_path / f), org, up, samples=16,
+    got = [daylum.drivers.radiance(daylum.scene.load(tmp_path / f), org, up, samples=16,
                                  workers=1).rgb[:, 0] for f in ("flat.rad", "inst.rad")]
     assert np.allclose(got[0], got[1], rtol=1e-9)
     assert got[0][0] < 0.3 * got[0][1]  # the dim stripe is seen at x = 2.5

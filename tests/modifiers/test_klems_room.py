@@ -47,8 +47,7 @@ def _room(glazing):
     ("aBSDF", 3.0, SKY + SUN), ("BSDF", 9.0, SKY), ("BSDF", 9.0, SUN), ("aBSDF", 9.0, SKY)])
 def test_room_behind_klems_window_vs_rtrace(tmp_path, radiance, kind, width, light):
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     c = patch_centres()
     ang = np.degrees(np.arccos(np.clip(c @ c.T, -1, 1)))
     m = 0.05 + 3.0 * np.exp(-(ang / width) ** 2)
@@ -63,7 +62,7 @@ def test_room_behind_klems_window_vs_rtrace(tmp_path, radiance, kind, width, lig
                    "-lw", "1e-7", "-st", "0", "room.oct", input=inp, cwd=tmp_path)
     g = np.array([float(ln.split()[1]) for ln in out.splitlines() if ln]).reshape(-1, rep)
     ref, rerr = g.mean(axis=1), g.std(axis=1, ddof=1) / np.sqrt(rep)
-    res = daylum.trace.irradiance(daylum.scene.load(tmp_path / "room.rad"), SENSORS,
+    res = daylum.drivers.irradiance(daylum.scene.load(tmp_path / "room.rad"), SENSORS,
                                   samples=2048, bounces=2, workers=1, seed=1, target_error=0)
     got, gerr = res.rgb[:, 1], res.rgb_stderr[:, 1]
     assert np.all(ref > 0)

@@ -32,11 +32,11 @@ def _picture(h=4, w=6, n=10):
 
 def _trace(tmp_path, scene, rays):
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     (tmp_path / "s.rad").write_text(scene)
     sc = daylum.scene.load(tmp_path / "s.rad")
-    return daylum.trace.radiance(sc, rays[:, :3], rays[:, 3:], samples=1, direct_only=True,
+    return daylum.drivers.radiance(sc, rays[:, :3], rays[:, 3:], samples=1, direct_only=True,
                                  seed=1, workers=1).rgb
 
 

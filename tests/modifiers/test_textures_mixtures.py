@@ -125,10 +125,9 @@ sign polygon sg 0 0 12 -1 -1 2.5  6 -1 2.5  6 1.6 2.5  -1 1.6 2.5
     sensors = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size),
                                np.zeros((xs.size, 2)), np.ones(xs.size)])
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     sc = daylum.scene.load(tmp_path / "s.rad")
-    res = daylum.trace.irradiance(sc, sensors, samples=4, direct_only=True, seed=2, workers=1)
+    res = daylum.drivers.irradiance(sc, sensors, samples=4, direct_only=True, seed=2, workers=1)
     ref = rtrace(radiance, tmp_path, "s.rad", sensors, irradiance=True) @ \
         np.array([0.265, 0.670, 0.065]) * 179
     assert np.ptp(ref) > 0.3 * ref.max()
@@ -138,8 +137,7 @@ sign polygon sg 0 0 12 -1 -1 2.5  6 -1 2.5  6 1.6 2.5  -1 1.6 2.5
 def test_mixtures_and_textures_same_numbers_on_two_workers(tmp_path):
     """Per-lane mixture choices are keyed by path and segment, never by worker."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     scene = SUN + """
 void plastic red 0 0 5 .7 .1 .1 0 0
 void texfunc wave 4 .3*sin(4*Px) 0 0 .
@@ -156,7 +154,7 @@ mix polygon wall 0 0 12 -1 4 0  6 4 0  6 4 3  -1 4 3
     sensors = np.column_stack([xs, np.full(12, 1.0), np.full(12, 0.5), np.zeros(12),
                                np.zeros(12), np.ones(12)])
     kw = dict(samples=8, bounces=2, seed=9)
-    a = daylum.trace.irradiance(sc, sensors, workers=1, **kw)
-    b = daylum.trace.irradiance(sc, sensors, workers=2, **kw)
+    a = daylum.drivers.irradiance(sc, sensors, workers=1, **kw)
+    b = daylum.drivers.irradiance(sc, sensors, workers=2, **kw)
     assert np.array_equal(a.rgb, b.rgb)
     assert np.all(a.lux > 0)

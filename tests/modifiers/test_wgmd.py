@@ -79,8 +79,8 @@ def test_mirror_and_smooth_transmission_with_modifiers(tmp_path, radiance):
     through bent by a texture, the main modifier a texture: only delta events, the glows
     (not light sources) seen by reflection and transmission."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     mat = """void texfunc tx 4 bump 0 0 w.cal 0 0
 void colorfunc cf 4 .5 1 ch w.cal 0 0
 tx WGMDfunc m 13 cf .4 0 0 tx .3 0 0 void 1 0 0 . 0 9 0 0 0 0 0 0 0 0 0"""
@@ -92,7 +92,7 @@ tx WGMDfunc m 13 cf .4 0 0 tx .3 0 0 void 1 0 0 . 0 9 0 0 0 0 0 0 0 0 0"""
     rays = np.array(rays)
     ref = rtrace(radiance, tmp_path, "s.rad", rays)
     sc = daylum.scene.load(tmp_path / "s.rad")
-    res = daylum.trace.radiance(sc, rays[:, :3], rays[:, 3:], samples=400, bounces=1, seed=3,
+    res = daylum.drivers.radiance(sc, rays[:, :3], rays[:, 3:], samples=400, bounces=1, seed=3,
                                 workers=1)
     assert np.all(close(res.rgb, ref, res.rgb_stderr, rel=0.01)), (res.rgb, ref)
     assert np.ptp(ref[:, 2]) > 0.2                               # the checker is seen
@@ -132,6 +132,7 @@ def test_bad_arguments_name_file_and_line(tmp_path, mat, words):
 
 def test_bad_expression_names_primitive(tmp_path):
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
     from daylum.errors import DaylumError
 
@@ -139,7 +140,7 @@ def test_bad_expression_names_primitive(tmp_path):
                      "0 0 1 . 0 9 .5 .5 .5 .5 .5 .5 0 0 0" + FLOOR + SUN})
     rays = _rays()
     with pytest.raises(DaylumError) as ei:
-        daylum.trace.radiance(daylum.scene.load(tmp_path / "s.rad"), rays[:, :3], rays[:, 3:],
+        daylum.drivers.radiance(daylum.scene.load(tmp_path / "s.rad"), rays[:, :3], rays[:, 3:],
                               samples=1, direct_only=True, workers=1)
     msg = str(ei.value)
     assert "s.rad:2" in msg and "WGMDfunc 'm'" in msg and "novar" in msg, msg

@@ -21,11 +21,10 @@ SENSORS = np.array([[0, 0, 2, 0, 0, -1], [1, 0, 2, 0, 0, -1]], float)
 
 
 def _same_numbers(scene, other):
-    import daylum.trace
-
+    import daylum.drivers
     kw = dict(samples=32, bounces=1, workers=1, seed=3, target_error=0)
-    a = daylum.trace.irradiance(scene, SENSORS, **kw)
-    b = daylum.trace.irradiance(other, SENSORS, **kw)
+    a = daylum.drivers.irradiance(scene, SENSORS, **kw)
+    b = daylum.drivers.irradiance(other, SENSORS, **kw)
     return np.array_equal(a.rgb, b.rgb)
 
 

@@ -98,7 +98,7 @@ def test_workers_64_on_two_sensors_starts_two(monkeypatch):
         from daylum.scene import load_text
 
         scene = load_text(ROOM, "room.rad")
-    from daylum.trace import irradiance
+    from daylum.drivers import irradiance
 
     irradiance(scene, [[0, 0, 0.8, 0, 0, 1], [0.5, 0, 0.8, 0, 0, 1]], workers=64,
                samples=64, target_error=0)

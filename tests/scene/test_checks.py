@@ -146,8 +146,7 @@ def test_void_mesh_with_an_unbound_group_still_warns(tmp_path: Path):
 def test_void_mesh_floor_reflects_as_in_rtrace(tmp_path: Path, radiance):
     """The usemtl-bound material of a void mesh is traced: a 10 m grey floor (mesh) under a
     sphere lamp, a sensor 1 m up facing down; rtrace on the obj2mesh file of the same .obj."""
-    import daylum.trace
-
+    import daylum.drivers
     (tmp_path / "floor.obj").write_text("v -5 -5 0\nv 5 -5 0\nv 5 5 0\nv -5 5 0\n"
                                         "usemtl grey\nf 1 2 3 4\n")
     lamp = "void light lamp 0 0 3 100 100 100\nlamp sphere bulb 0 0 4 0 0 2 0.1\n"
@@ -161,7 +160,7 @@ def test_void_mesh_floor_reflects_as_in_rtrace(tmp_path: Path, radiance):
                    "r.oct", input="0 0 1 0 0 -1\n" * 4, cwd=tmp_path).split()
     rgb = np.array([float(v) for v in ref]).reshape(4, 3)
     lux = 179 * rgb @ np.array([0.265, 0.67, 0.065])
-    res = daylum.trace.irradiance(load(tmp_path / "s.rad"),
+    res = daylum.drivers.irradiance(load(tmp_path / "s.rad"),
                                   np.array([[0.0, 0, 1, 0, 0, -1]]), samples=1024)
     assert _warnings(load(tmp_path / "s.rad")) == ""
     assert lux.mean() > 10  # the floor is seen lit (zero if the mesh were void)

@@ -36,7 +36,7 @@ def test_df_closed_forms_through_tracer(tmp_path):
     """Unobstructed sensors under the DF sky (ground reflectance 0.2): DF = 100 % facing up;
     facing sideways the Moon & Spencer sky gives Lz (pi/2 + 4/3)/3 over E_out = 7 pi Lz/9,
     i.e. 39.62 %, plus the ground's 0.2 * E_out / pi * pi/2 = 10 % of E_out: 49.62 %."""
-    trace = pytest.importorskip("daylum.trace")
+    trace = pytest.importorskip("daylum.drivers")
     f = tmp_path / "s.rad"
     f.write_text(SCENE)
     scene, df, _ = daylight_factor_scene([f], ground_reflectance=0.2)

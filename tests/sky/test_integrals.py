@@ -105,7 +105,7 @@ def test_perez_exact_and_gendaylit_error(radiance, rcalc_sky, args):
 
 def _trace_up(text: str, tmp_path, samples=16384):
     """Irradiance on an upward sensor at the origin of a sky scene, via daylum's tracer."""
-    trace = pytest.importorskip("daylum.trace")
+    trace = pytest.importorskip("daylum.drivers")
     import daylum.scene
 
     f = tmp_path / "sky.rad"

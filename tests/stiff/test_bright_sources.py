@@ -16,11 +16,10 @@ from tests.stiff.closed_forms import LUX, polygon_factor, sphere_factor
 
 def _irr(text, S, **kw):
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     S = np.array(S, float)
     S[:, 3:] /= np.linalg.norm(S[:, 3:], axis=1, keepdims=True)  # the API takes unit normals
-    return daylum.trace.irradiance(daylum.scene.load_text(text), S, **kw)  # default settings
+    return daylum.drivers.irradiance(daylum.scene.load_text(text), S, **kw)  # default settings
 
 
 def test_sun_and_dim_sky():

@@ -22,11 +22,10 @@ PANEL = [(-0.5, 0.5, 2.5), (0.5, 0.5, 2.5), (0.5, -0.5, 2.5), (-0.5, -0.5, 2.5)]
 
 def _irr(text, S=UP, **kw):
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     kw.setdefault("target_error", 0)
     kw.setdefault("samples", 256)
-    return daylum.trace.irradiance(daylum.scene.load_text(text), np.asarray(S, float), **kw)
+    return daylum.drivers.irradiance(daylum.scene.load_text(text), np.asarray(S, float), **kw)
 
 
 def test_zero_radius_sphere_emits_nothing():

@@ -29,9 +29,9 @@ def test_high_reflectance_furnace_is_unbiased_with_bounded_error(rho, samples):
     """Every sensor within 4 reported standard errors (+0.5 %) of the closed form; the
     reported error stays below 4 % (a heavy tail would show as a huge or unreliable error)."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
-    res = daylum.trace.irradiance(daylum.scene.load_text(_scene(rho)), SENSORS,
+    res = daylum.drivers.irradiance(daylum.scene.load_text(_scene(rho)), SENSORS,
                                   samples=samples, target_error=0)
     exact = np.array([furnace_lux(rho, L, r, R, s[:3], s[3:]) for s in SENSORS])
     assert np.all(np.isfinite(res.lux)) and np.all(res.lux > 0)
@@ -44,11 +44,12 @@ def test_old_bounce_limit_would_truncate():
     """The 0.99 furnace cut at 100 bounces loses about 0.99^100 = 37 % of the wall light:
     evidence that the default limit must be far larger (it is 1000)."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
     from daylum.trace.settings import Settings
 
     assert Settings().bounces >= 1000
-    res = daylum.trace.irradiance(daylum.scene.load_text(_scene(0.99)), SENSORS[:1],
+    res = daylum.drivers.irradiance(daylum.scene.load_text(_scene(0.99)), SENSORS[:1],
                                   samples=256, target_error=0, bounces=100)
     exact = furnace_lux(0.99, L, r, R, SENSORS[0, :3], SENSORS[0, 3:])
     assert 0.55 < res.lux[0] / exact < 0.72

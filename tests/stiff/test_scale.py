@@ -15,10 +15,9 @@ from tests.stiff.closed_forms import LUX, PANEL, polygon_factor, room
 
 def _run(offset, scale, **kw):
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     text, S = room(offset, scale)
-    r = daylum.trace.irradiance(daylum.scene.load_text(text), S, samples=256, target_error=0,
+    r = daylum.drivers.irradiance(daylum.scene.load_text(text), S, samples=256, target_error=0,
                                 workers=1, **kw)
     return S, r
 

@@ -17,13 +17,14 @@ CASE = Path(__file__).resolve().parents[2] / "scenes" / "validation" / "12_trans
 @pytest.mark.parametrize("seed", [2, 3])
 def test_trans_window_within_two_percent_any_seed(seed):
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
     from daylum.results.points import parse_points
 
     rows = [ln.split("\t") for ln in (CASE / "expected.tsv").read_text().splitlines()[1:]]
     expected = np.array([float(r[2]) for r in rows])
     sensors = parse_points((CASE / "grid.pts").read_text(), str(CASE / "grid.pts"))
-    res = daylum.trace.irradiance(daylum.scene.load(CASE / "scene.rad"), sensors, seed=seed)
+    res = daylum.drivers.irradiance(daylum.scene.load(CASE / "scene.rad"), sensors, seed=seed)
     lit = expected > 0
     rel = np.abs(res.lux[lit] / expected[lit] - 1)
     assert rel.max() < 0.02, rel

@@ -39,8 +39,7 @@ def test_glow_seen_through_mist(tmp_path):
     L = Le exp(-ext h / cos i); from inside the medium (the origin in the slab) only the part
     of the path inside counts."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     ext, h, le = 0.4, 2.0, 5.0
     p = write_scene(tmp_path, f"""
 void glow wallglow 0 0 4 {le} {le} {le} 0
@@ -50,7 +49,7 @@ void mist fog 0 0 3 {ext} {ext} {ext}
     i = np.radians(30)
     org = np.array([[0, 0, 0.0], [0, 0, 4.0]])
     dirs = np.array([[np.sin(i), 0, np.cos(i)]] * 2)
-    res = daylum.trace.radiance(daylum.scene.load(p, allow_exec=True), org, dirs, samples=4,
+    res = daylum.drivers.radiance(daylum.scene.load(p, allow_exec=True), org, dirs, samples=4,
                                 workers=1)
     exp = le * np.exp(-ext * np.array([h, 1.0]) / np.cos(i))
     assert np.allclose(res.rgb[:, 0], exp, rtol=1e-4), (res.rgb, exp)  # ray offsets
@@ -64,8 +63,7 @@ def test_single_scattering_of_a_beam(tmp_path, g):
     L = a s p(-cos i) E_sun (1 - exp(-s (H / cos i)(1 + cos i))) / (s (1 + cos i)),
     p the Henyey-Greenstein phase function (the light turns by 180 - i degrees)."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     s, a, H = 0.5, 0.8, 1.5
     p = write_scene(tmp_path, SUN.format(0, 0, 1) + f"""
 void mist fog 1 sun 0 7 {s} {s} {s} {a} {a} {a} {g}
@@ -75,7 +73,7 @@ black polygon floor 0 0 12 -60 -60 -0.01  60 -60 -0.01  60 60 -0.01  -60 60 -0.0
     i = np.radians(35)
     org = np.array([[0, 0, H + 1.0]])
     dirs = np.array([[np.sin(i), 0, -np.cos(i)]])
-    res = daylum.trace.radiance(daylum.scene.load(p, allow_exec=True), org, dirs,
+    res = daylum.drivers.radiance(daylum.scene.load(p, allow_exec=True), org, dirs,
                                 samples=4000, workers=1, seed=2)
     c = np.cos(i)
     exp = a * s * phase(g, np.array([-c]))[0] * SUN_E * \
@@ -131,9 +129,8 @@ def test_mist_takes_0_to_7_real_arguments_as_radiance(tmp_path, radiance, rargs,
     assert np.allclose(lux, ref, rtol=0.01), (lux, ref)
     if not as_rargs:  # and nothing is scattered towards a camera ray inside the fog
         import daylum.scene
-        import daylum.trace
-
-        res = daylum.trace.radiance(daylum.scene.load(got), np.array([[1.0, 0, 2]]),
+        import daylum.drivers
+        res = daylum.drivers.radiance(daylum.scene.load(got), np.array([[1.0, 0, 2]]),
                                     np.array([[0, 1.0, 0]]), samples=16, workers=1)
         assert np.all(res.rgb == 0), res.rgb
 
@@ -183,8 +180,7 @@ def test_source_only_mist_inside_another_adds_its_sources(tmp_path, radiance):
     from inside a mist are not attenuated (see test above). Without the inner sphere the fog
     scatters nothing; a sensor outside the fog sees the lamp attenuated by the fog alone."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     s_, a, le, R = 0.05, 0.9, 100.0, 0.1
     fog = f"""void light lamp 0 0 3 {le} {le} {le}
 lamp sphere bulb 0 0 4 0 0 3 {R}
@@ -204,7 +200,7 @@ fog sphere vol 0 0 4 0 0 3 5
     exp = np.array([quad(-0.5, x_in), quad(0.0, 0.0)])
     org, dirs = np.array([[-6.0, 0, 1], [0, 0, 1]]), np.array([[1.0, 0, 0]] * 2)
     p = write_scene(tmp_path, fog + cone, "nested.rad")
-    res = daylum.trace.radiance(daylum.scene.load(p), org, dirs, samples=2000, workers=1,
+    res = daylum.drivers.radiance(daylum.scene.load(p), org, dirs, samples=2000, workers=1,
                                 seed=4)
     got, err = res.rgb[:, 0], res.rgb_stderr[:, 0]
     assert np.all(np.abs(got - exp) < 4 * err + 0.02 * exp), (got, err, exp)
@@ -215,7 +211,7 @@ fog sphere vol 0 0 4 0 0 3 5
                    input="-6 0 1 1 0 0\n" * 8, cwd=tmp_path)
     ref = np.loadtxt(out.splitlines(), ndmin=2)[:, 0].mean()
     assert abs(ref / quad(-0.5, x_in, shadow=False) - 1) < 0.02, (ref, exp)
-    alone = daylum.trace.radiance(daylum.scene.load(write_scene(tmp_path, fog, "fog.rad")),
+    alone = daylum.drivers.radiance(daylum.scene.load(write_scene(tmp_path, fog, "fog.rad")),
                                   org, dirs, samples=64, workers=1)
     assert np.all(alone.rgb == 0), alone.rgb
     pts = [[0, 0, -2.5, 0, 0, 1], [1, 1, -2.2, 0, 0, 1]]  # below the fog sphere

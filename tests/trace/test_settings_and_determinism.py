@@ -35,14 +35,14 @@ def test_same_seed_same_numbers_for_any_workers(tmp_path):
     """Random streams keyed by (seed, sensor index, pass): 1 and 2 workers (different
     chunking) give identical results; another seed gives other numbers."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     scene = daylum.scene.load(write_scene(tmp_path, ROOM))
     s = _sensors(5)
-    a = daylum.trace.irradiance(scene, s, samples=64, workers=1, seed=7)
-    b = daylum.trace.irradiance(scene, s, samples=64, workers=2, seed=7)
+    a = daylum.drivers.irradiance(scene, s, samples=64, workers=1, seed=7)
+    b = daylum.drivers.irradiance(scene, s, samples=64, workers=2, seed=7)
     assert np.array_equal(a.rgb, b.rgb)
-    d = daylum.trace.irradiance(scene, s, samples=64, workers=1, seed=8)
+    d = daylum.drivers.irradiance(scene, s, samples=64, workers=1, seed=8)
     assert not np.array_equal(a.rgb, d.rgb)
     # the standard errors are honest: seeds differ by a few standard errors at most
     z = np.abs(a.lux - d.lux) / np.hypot(a.lux_stderr, d.lux_stderr)
@@ -52,11 +52,11 @@ def test_same_seed_same_numbers_for_any_workers(tmp_path):
 def test_target_error_is_reached(tmp_path):
     """--target-error samples each sensor until its relative standard error is below it."""
     import daylum.scene
+    import daylum.drivers
     import daylum.trace
-
     scene = daylum.scene.load(write_scene(tmp_path, ROOM))
     s = _sensors(3)
-    r = daylum.trace.irradiance(scene, s, samples=64, target_error=0.01, workers=1)
+    r = daylum.drivers.irradiance(scene, s, samples=64, target_error=0.01, workers=1)
     assert np.all(r.lux_stderr <= 0.01 * r.lux + 1e-9)
     assert r.samples.max() > 64
 

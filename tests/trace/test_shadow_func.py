@@ -33,10 +33,9 @@ def _sun(d):
 
 def _daylum(folder, sensors, **kw):
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     sc = daylum.scene.load(folder / "s.rad")
-    res = daylum.trace.irradiance(sc, np.asarray(sensors, float), workers=1, seed=2, **kw)
+    res = daylum.drivers.irradiance(sc, np.asarray(sensors, float), workers=1, seed=2, **kw)
     return res.rgb, res.rgb_stderr
 
 

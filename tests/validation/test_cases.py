@@ -50,12 +50,11 @@ PARAMS = [pytest.param(d, id=d.name) for d in CASES]
 
 @pytest.mark.parametrize("case", PARAMS)
 def test_case_at_default_settings(case):
-    """daylum.trace.irradiance with default settings is within each sensor's tolerance."""
+    """daylum.drivers.irradiance with default settings is within each sensor's tolerance."""
     import daylum.scene
-    import daylum.trace
-
+    import daylum.drivers
     sensors, exp, tol, labels = _load(case)
-    res = daylum.trace.irradiance(daylum.scene.load(case / "scene.rad"), sensors)
+    res = daylum.drivers.irradiance(daylum.scene.load(case / "scene.rad"), sensors)
     assert np.all(np.isfinite(res.lux)) and np.all(res.lux >= 0)
     bad = [
         f"{lab}: expected {e:.5g}, got {g:.5g}"
