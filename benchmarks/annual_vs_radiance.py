@@ -174,8 +174,8 @@ def reference_hours(w, occupied, k=8):
 
 
 def references(scene_text, sensors, w, hours, samples, workers):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     from daylum.annual.sky import hour_sky_text
 
     E, S = [], []

@@ -121,11 +121,12 @@ def main() -> int:
 
     from distributed import Client, LocalCluster
 
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     from daylum.cluster import dask_runner, worker
     from daylum.cluster.package import pack, rebuild
+    from daylum.drivers.runner import Worker
     from daylum.trace.settings import make_settings
 
     (WORK / "lib").mkdir(parents=True, exist_ok=True)
@@ -148,7 +149,7 @@ def main() -> int:
         sc2 = rebuild(pkg, Path(tmp))
         t_rebuild = time.perf_counter() - t
         t = time.perf_counter()
-        worker._new_context(sc2, make_settings(**kw))
+        Worker(sc2).context(make_settings(**kw))
         t_ctx = time.perf_counter() - t
     print(f"scene: {len(scene.surfaces)} surfaces, {len(pkg.files)} files, "
           f"{pkg.raw_bytes / 1e3:.0f} kB -> {pkg.nbytes / 1e3:.0f} kB shipped; load "
@@ -183,7 +184,7 @@ def main() -> int:
     finally:
         client.close()
         cluster.close()
-    from daylum.drivers.grid import CHUNK_LANES
+    from daylum.drivers.passes import CHUNK_LANES
 
     same = all(np.array_equal(getattr(results[0], f), getattr(r, f)) for r in results[1:]
                for f in ("rgb", "rgb_stderr", "lux_stderr", "samples"))

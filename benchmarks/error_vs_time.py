@@ -52,8 +52,8 @@ OFFICE_RTRACE = ["-ab 3 -ad 512 -as 128 -aa .2 -ar 64", "-ab 5 -ad 1024 -as 256 
 
 def daylum_run(scene_paths, sensors, **settings):
     """(lux, lux_stderr, wall seconds incl. loading) of one daylum run in this process."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     t0 = time.perf_counter()
     scene = daylum.scene.load(*scene_paths)
     r = daylum.drivers.irradiance(scene, sensors, **settings)

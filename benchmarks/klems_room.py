@@ -53,9 +53,9 @@ def _rtrace():
 
 
 def _daylum(q):
+    import daylum.drivers
     import daylum.modifiers.klems as klems
     import daylum.scene
-    import daylum.drivers
     klems.Q_PATCH = q
     sc = daylum.scene.load(WORK / "room.rad")
     t0 = time.perf_counter()

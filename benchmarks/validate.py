@@ -84,8 +84,8 @@ def find_cases(selectors) -> list[Case]:
 
 def run_daylum(case: Case, **settings):
     """daylum with the given settings (default: its defaults); (lux, stderr, seconds)."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     t0 = time.perf_counter()
     scene = daylum.scene.load(case.dir / "scene.rad")
     res = daylum.drivers.irradiance(scene, case.sensors, **settings)

@@ -103,8 +103,8 @@ def run(args) -> int:
         if sys.stdin.isatty():
             raise UsageError("give --points FILE or pipe sensor points on standard input")
         sensors = read_points(sys.stdin)
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     from daylum.sky.checks import number_warnings
     from daylum.sky.record import SkyRecord, sky_record

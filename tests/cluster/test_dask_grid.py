@@ -39,7 +39,7 @@ def test_same_bits_as_local_for_any_chunking(dask_client, room, monkeypatch):
     import daylum.scene
     from daylum.cluster import worker
     from daylum.cluster.package import pack
-    from daylum.drivers import grid
+    from daylum.drivers import passes as grid
 
     scene = daylum.scene.load(room)
     s = room_sensors(6)
@@ -93,7 +93,7 @@ def test_failing_chunk_names_its_sensors(dask_client, tmp_path):
     of that chunk (those of the second room only) and the .cal file:line."""
     import daylum.scene
     from daylum.cluster import ChunkError
-    from daylum.drivers import grid
+    from daylum.drivers import passes as grid
 
     path = _two_rooms(tmp_path)
     scene = daylum.scene.load(path)
@@ -143,8 +143,8 @@ def test_no_shared_files_needed(dask_client, room, tmp_path):
     rebuild it from the package alone and the numbers are the local ones."""
     import shutil
 
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     from daylum.cluster import dask_runner
     from daylum.cluster.package import pack
 
@@ -165,8 +165,8 @@ def test_unexpected_worker_error_is_retried_then_reported(dask_client, room):
     """An error that is not daylum's own (here a package missing a file's contents: KeyError
     on the worker) is retried by dask, then reported with the chunk's sensors, the exception
     and where it happened."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     from daylum.cluster import ChunkError, dask_runner
     from daylum.cluster.package import pack
 

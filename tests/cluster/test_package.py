@@ -32,8 +32,8 @@ def test_package_lists_every_resolved_file(room):
 def test_rebuild_without_the_original_files(room, tmp_path):
     """The package alone rebuilds the scene after the original folder is gone, and the
     rebuilt scene gives the same numbers bit for bit."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     from daylum.cluster.package import pack, rebuild
 
     scene = daylum.scene.load(room)

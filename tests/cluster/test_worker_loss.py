@@ -12,10 +12,10 @@ from tests.cluster.conftest import room_sensors, start_cluster
 
 
 def test_killed_worker_loses_nothing(room, monkeypatch):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     from daylum.cluster import dask_runner
-    from daylum.drivers import grid
+    from daylum.drivers import passes as grid
 
     scene = daylum.scene.load(room)
     s = room_sensors(6)

@@ -128,8 +128,8 @@ def test_glow_lights_within_and_beyond_maxrad(tmp_path, maxrad):
 
 def test_glow_negative_maxrad_lights_nothing_but_is_seen(tmp_path):
     """glow maxrad < 0 contributes no illumination (E = 0) yet a camera ray sees L."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     p = write_scene(tmp_path, GLOW_BALL.format(maxrad=-1))
     lux, _ = daylum_lux(p, [[0, 0, 0, 0, 0, 1]], samples=256)
     assert lux[0] == 0
@@ -212,8 +212,8 @@ def test_illum_is_a_source_and_counted_once(tmp_path, radiance):
 @pytest.mark.radiance
 def test_illum_alternate_material_seen_by_other_rays(tmp_path):
     """A camera ray through a void illum sees what is behind it (the glow sky, L = 3)."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     p = write_scene(tmp_path, ILLUM_ROOM.format(extra=""))
     res = daylum.drivers.radiance(daylum.scene.load(p), [[2, 2, 1]], [[0, 0, 1]], samples=4)
     assert np.allclose(res.rgb, 3)

@@ -30,8 +30,8 @@ g source sky
 0
 4 0 0 1 180
 """)
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     res = daylum.drivers.irradiance(daylum.scene.load(p), [[0, 0, 0, 0, 0, 1]], samples=64,
                                   workers=1)
     assert np.allclose(res.rgb[0], np.pi * 4 * 0.5 * np.array([1, 0.5, 0.25]), rtol=1e-6)

@@ -257,8 +257,8 @@ def test_mirror_prism1_light_shelf_is_a_mirror(tmp_path, radiance):
 def test_prism_argument_errors_name_file_and_line(tmp_path):
     """Too few string arguments, or an expression the function file does not define, stop
     with the file:line of the material."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     (tmp_path / "redirect.cal").write_text(MIRROR_CAL)
     bad = [("void prism2 pm\n5 coef dx dy dz redirect.cal\n0\n1 .9\n", "at least 9"),

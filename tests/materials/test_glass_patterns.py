@@ -39,8 +39,8 @@ def test_camera_rays_through_and_off_patterned_glass(tmp_path, radiance, source,
     """Camera rays looking up at the pane (sky above: transmission; ground below: reflection
     of it off the pane) agree with rtrace -ab 0 within 3 standard errors + 0.5 %, and the
     dim stripe passes 0.2 of the transmitted light but all of the reflected light."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     (tmp_path / "stripe.cal").write_text("st = if(Px, 1, 0.2);\n")
     p = write_scene(tmp_path, source + PANE)
     org = np.array([[-0.5, 0, 0], [0.5, 0, 0]])

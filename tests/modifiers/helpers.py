@@ -30,8 +30,8 @@ def rtrace(radiance, folder: Path, scene: str, rays: np.ndarray, *opts: str,
 
 def daylum_radiance(folder: Path, scene: str, rays: np.ndarray, samples=16, **kw):
     """daylum radiance (rgb (n, 3), stderr (n, 3)) for rays (n, 6), direct light only."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     sc = daylum.scene.load(folder / scene)
     res = daylum.drivers.radiance(sc, rays[:, :3], rays[:, 3:], samples=samples,
                                 direct_only=True, seed=3, workers=1, **kw)

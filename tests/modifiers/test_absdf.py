@@ -33,8 +33,8 @@ def _blurred(width, level):
 
 
 def _daylum(folder, scene, sensors, **kw):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     sc = daylum.scene.load(folder / scene)
     res = daylum.drivers.irradiance(sc, np.asarray(sensors, float), workers=1, seed=5, **kw)
     return res.rgb[:, 1], res.rgb_stderr[:, 1]
@@ -199,8 +199,8 @@ def test_patterned_absdf_colours_the_through_part(tmp_path, radiance):
         "void aBSDF", "pat aBSDF")
     write(tmp_path, {"s.rad": _sun(c) + mat + WINDOW})
     sensor = [[0.3, -0.2, -1, 0, 0, 1]]
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     res = daylum.drivers.irradiance(daylum.scene.load(tmp_path / "s.rad"), np.array(sensor,
                                   float), samples=4, direct_only=True, workers=1)
     oct_ = radiance("oconv", "s.rad", cwd=tmp_path, text=False)

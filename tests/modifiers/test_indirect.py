@@ -13,8 +13,8 @@ from tests.modifiers.helpers import SUN, rtrace, write
 
 
 def test_patterned_and_mixed_floor_lights_sensors_by_interreflection(tmp_path, radiance):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     scene = SUN + """
 void colorfunc tint 4 .5+.4*sin(Px) .7 .5+.4*cos(Py) .
 0 0

@@ -69,8 +69,8 @@ def test_patterned_glass_in_an_instance_matches_the_flat_scene(tmp_path):
     written out by xform: the pattern (Px < 0: 0.2, else 1) runs in the pane's own
     coordinates for glass too (it ran in world coordinates, giving 0.9 instead of 0.18 of
     the sky at x = 2.5)."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     write(tmp_path, {
         "pane.rad": "void brightfunc stripes 2 st stripe.cal 0 0\n"
                     "stripes glass g 0 0 3 .9 .9 .9\n"

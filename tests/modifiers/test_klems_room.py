@@ -46,8 +46,8 @@ def _room(glazing):
 @pytest.mark.parametrize("kind, width, light", [
     ("aBSDF", 3.0, SKY + SUN), ("BSDF", 9.0, SKY), ("BSDF", 9.0, SUN), ("aBSDF", 9.0, SKY)])
 def test_room_behind_klems_window_vs_rtrace(tmp_path, radiance, kind, width, light):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     c = patch_centres()
     ang = np.degrees(np.arccos(np.clip(c @ c.T, -1, 1)))
     m = 0.05 + 3.0 * np.exp(-(ang / width) ** 2)

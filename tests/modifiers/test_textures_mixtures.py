@@ -124,8 +124,8 @@ sign polygon sg 0 0 12 -1 -1 2.5  6 -1 2.5  6 1.6 2.5  -1 1.6 2.5
     xs, ys = np.meshgrid(np.linspace(0.1, 4.3, 7), np.linspace(-0.2, 1.5, 4))
     sensors = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size),
                                np.zeros((xs.size, 2)), np.ones(xs.size)])
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     sc = daylum.scene.load(tmp_path / "s.rad")
     res = daylum.drivers.irradiance(sc, sensors, samples=4, direct_only=True, seed=2, workers=1)
     ref = rtrace(radiance, tmp_path, "s.rad", sensors, irradiance=True) @ \
@@ -136,8 +136,8 @@ sign polygon sg 0 0 12 -1 -1 2.5  6 -1 2.5  6 1.6 2.5  -1 1.6 2.5
 
 def test_mixtures_and_textures_same_numbers_on_two_workers(tmp_path):
     """Per-lane mixture choices are keyed by path and segment, never by worker."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     scene = SUN + """
 void plastic red 0 0 5 .7 .1 .1 0 0
 void texfunc wave 4 .3*sin(4*Px) 0 0 .

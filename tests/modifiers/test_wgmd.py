@@ -78,8 +78,8 @@ def test_mirror_and_smooth_transmission_with_modifiers(tmp_path, radiance):
     """rs 0.4 mirror (with the Fresnel estimate) coloured by a colorfunc, ts 0.3 straight
     through bent by a texture, the main modifier a texture: only delta events, the glows
     (not light sources) seen by reflection and transmission."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     mat = """void texfunc tx 4 bump 0 0 w.cal 0 0
 void colorfunc cf 4 .5 1 ch w.cal 0 0
@@ -131,8 +131,8 @@ def test_bad_arguments_name_file_and_line(tmp_path, mat, words):
 
 
 def test_bad_expression_names_primitive(tmp_path):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     from daylum.errors import DaylumError
 

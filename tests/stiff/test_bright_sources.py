@@ -15,8 +15,8 @@ from tests.stiff.closed_forms import LUX, polygon_factor, sphere_factor
 
 
 def _irr(text, S, **kw):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     S = np.array(S, float)
     S[:, 3:] /= np.linalg.norm(S[:, 3:], axis=1, keepdims=True)  # the API takes unit normals
     return daylum.drivers.irradiance(daylum.scene.load_text(text), S, **kw)  # default settings

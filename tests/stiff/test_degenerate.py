@@ -21,8 +21,8 @@ DIRECT = LUX * 1000 * sphere_factor((0, 0, 0), (0, 0, 1), (0, 0, 2), 0.05)
 
 
 def _irr(text, S):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     return daylum.drivers.irradiance(daylum.scene.load_text(text), np.asarray(S, float),
                                    samples=256, target_error=0)
 

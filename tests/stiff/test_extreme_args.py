@@ -21,8 +21,8 @@ PANEL = [(-0.5, 0.5, 2.5), (0.5, 0.5, 2.5), (0.5, -0.5, 2.5), (-0.5, -0.5, 2.5)]
 
 
 def _irr(text, S=UP, **kw):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     kw.setdefault("target_error", 0)
     kw.setdefault("samples", 256)
     return daylum.drivers.irradiance(daylum.scene.load_text(text), np.asarray(S, float), **kw)

@@ -28,8 +28,8 @@ def _scene(rho):
 def test_high_reflectance_furnace_is_unbiased_with_bounded_error(rho, samples):
     """Every sensor within 4 reported standard errors (+0.5 %) of the closed form; the
     reported error stays below 4 % (a heavy tail would show as a huge or unreliable error)."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     res = daylum.drivers.irradiance(daylum.scene.load_text(_scene(rho)), SENSORS,
                                   samples=samples, target_error=0)
@@ -43,8 +43,8 @@ def test_high_reflectance_furnace_is_unbiased_with_bounded_error(rho, samples):
 def test_old_bounce_limit_would_truncate():
     """The 0.99 furnace cut at 100 bounces loses about 0.99^100 = 37 % of the wall light:
     evidence that the default limit must be far larger (it is 1000)."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     from daylum.trace.settings import Settings
 

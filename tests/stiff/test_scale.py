@@ -14,8 +14,8 @@ from tests.stiff.closed_forms import LUX, PANEL, polygon_factor, room
 
 
 def _run(offset, scale, **kw):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     text, S = room(offset, scale)
     r = daylum.drivers.irradiance(daylum.scene.load_text(text), S, samples=256, target_error=0,
                                 workers=1, **kw)

@@ -21,8 +21,8 @@ WALL = "f polygon wall 0 0 12 0 -5 0 0 5 0 0 5 5 0 -5 5\n"
 
 
 def _irr(text, S, **kw):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     return daylum.drivers.irradiance(daylum.scene.load_text(text), np.asarray(S, float),
                                    samples=256, target_error=0, **kw)
 

@@ -16,8 +16,8 @@ CASE = Path(__file__).resolve().parents[2] / "scenes" / "validation" / "12_trans
 
 @pytest.mark.parametrize("seed", [2, 3])
 def test_trans_window_within_two_percent_any_seed(seed):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     from daylum.results.points import parse_points
 

@@ -38,8 +38,8 @@ def test_glow_seen_through_mist(tmp_path):
     """A camera ray crossing a mist slab of thickness h at incidence i towards a large glow:
     L = Le exp(-ext h / cos i); from inside the medium (the origin in the slab) only the part
     of the path inside counts."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     ext, h, le = 0.4, 2.0, 5.0
     p = write_scene(tmp_path, f"""
 void glow wallglow 0 0 4 {le} {le} {le} 0
@@ -62,8 +62,8 @@ def test_single_scattering_of_a_beam(tmp_path, g):
     angle i to the vertical sees the light scattered towards it:
     L = a s p(-cos i) E_sun (1 - exp(-s (H / cos i)(1 + cos i))) / (s (1 + cos i)),
     p the Henyey-Greenstein phase function (the light turns by 180 - i degrees)."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     s, a, H = 0.5, 0.8, 1.5
     p = write_scene(tmp_path, SUN.format(0, 0, 1) + f"""
 void mist fog 1 sun 0 7 {s} {s} {s} {a} {a} {a} {g}
@@ -128,8 +128,8 @@ def test_mist_takes_0_to_7_real_arguments_as_radiance(tmp_path, radiance, rargs,
     assert np.allclose(ref, ref_same, rtol=1e-6), (ref, ref_same)
     assert np.allclose(lux, ref, rtol=0.01), (lux, ref)
     if not as_rargs:  # and nothing is scattered towards a camera ray inside the fog
-        import daylum.scene
         import daylum.drivers
+        import daylum.scene
         res = daylum.drivers.radiance(daylum.scene.load(got), np.array([[1.0, 0, 2]]),
                                     np.array([[0, 1.0, 0]]), samples=16, workers=1)
         assert np.all(res.rgb == 0), res.rgb
@@ -179,8 +179,8 @@ def test_source_only_mist_inside_another_adds_its_sources(tmp_path, radiance):
     rtrace -ab 0 agrees with the same integral without exp(-s (r - R)): its shadow rays
     from inside a mist are not attenuated (see test above). Without the inner sphere the fog
     scatters nothing; a sensor outside the fog sees the lamp attenuated by the fog alone."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     s_, a, le, R = 0.05, 0.9, 100.0, 0.1
     fog = f"""void light lamp 0 0 3 {le} {le} {le}
 lamp sphere bulb 0 0 4 0 0 3 {R}

@@ -34,8 +34,8 @@ def _sensors(n):
 def test_same_seed_same_numbers_for_any_workers(tmp_path):
     """Random streams keyed by (seed, sensor index, pass): 1 and 2 workers (different
     chunking) give identical results; another seed gives other numbers."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     scene = daylum.scene.load(write_scene(tmp_path, ROOM))
     s = _sensors(5)
@@ -51,8 +51,8 @@ def test_same_seed_same_numbers_for_any_workers(tmp_path):
 
 def test_target_error_is_reached(tmp_path):
     """--target-error samples each sensor until its relative standard error is below it."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     import daylum.trace
     scene = daylum.scene.load(write_scene(tmp_path, ROOM))
     s = _sensors(3)

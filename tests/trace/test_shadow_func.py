@@ -32,8 +32,8 @@ def _sun(d):
 
 
 def _daylum(folder, sensors, **kw):
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     sc = daylum.scene.load(folder / "s.rad")
     res = daylum.drivers.irradiance(sc, np.asarray(sensors, float), workers=1, seed=2, **kw)
     return res.rgb, res.rgb_stderr

@@ -17,8 +17,8 @@ def write_scene(tmp_path: Path, text: str, name: str = "scene.rad") -> Path:
 
 def daylum_lux(path: Path, pts, **settings):
     """(lux (n,), lux_stderr (n,)) from daylum for sensors pts (n, 6)."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     settings.setdefault("workers", 1)
     res = daylum.drivers.irradiance(daylum.scene.load(path), np.asarray(pts, float), **settings)
     return res.lux, res.lux_stderr

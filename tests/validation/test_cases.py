@@ -51,8 +51,8 @@ PARAMS = [pytest.param(d, id=d.name) for d in CASES]
 @pytest.mark.parametrize("case", PARAMS)
 def test_case_at_default_settings(case):
     """daylum.drivers.irradiance with default settings is within each sensor's tolerance."""
-    import daylum.scene
     import daylum.drivers
+    import daylum.scene
     sensors, exp, tol, labels = _load(case)
     res = daylum.drivers.irradiance(daylum.scene.load(case / "scene.rad"), sensors)
     assert np.all(np.isfinite(res.lux)) and np.all(res.lux >= 0)
