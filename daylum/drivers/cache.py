@@ -173,6 +173,13 @@ def build(runner, rows: np.ndarray, settings, rays: bool = False,
                            res.var_lux_mean, settings.cache_accuracy)
 
 
+def prepare() -> None:
+    """Import the k-d tree that placing records uses, before a runner starts its workers:
+    a Ctrl-C that landed inside that import (in the parent, while the pool ran) made Python
+    exit by the signal instead of with status 130."""
+    import scipy.spatial  # noqa: F401
+
+
 def use_cache(settings, nsensors: int | None = None) -> bool:
     """Whether a grid of nsensors sensors (None: a picture) uses the irradiance cache: never
     without interreflection or with ``cache`` "off"; "auto" means on for pictures and for

@@ -53,6 +53,8 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
         from daylum.drivers.pool import worker_count
 
         settings = replace(settings, workers=worker_count(settings.workers, n))
+    if use_cache(settings, n):
+        stages.prepare()
     run = (runner or local_runner)(scene, settings, ctx)
     ok = False
     try:

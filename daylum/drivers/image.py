@@ -147,6 +147,8 @@ def render(scene, view: View, width: int, height: int, *, irradiance: bool = Fal
 def _radiance_picture(scene, org, dirs, tmax, idx, k, npix, settings, progress, runner, t0):
     """Radiance, stderr and paths of the rays idx, and the cache's record count: the cache
     stages, the chunks and the refinement rounds, all on one runner."""
+    if stages.use_cache(make_settings(**settings)):
+        stages.prepare()
     run = (runner or local_runner)(scene, make_settings(**settings))
     ok = False
     try:
@@ -174,19 +176,20 @@ def _image_cache(run, org, dirs, settings, progress=False):
         return None
     every = max(1, len(org) // IMAGE_PROBES)
     rows = np.ascontiguousarray(np.column_stack([org, dirs])[::every], float)
-    bar = []
+    bars: list = []
+    cb: list = []
 
     def update(done, total):  # the bar (and its thread) starts after the workers forked
-        if not bar:
-            bar.append(_progress_callback("irradiance cache"))
-        if bar[0]:
-            bar[0](done, total)
+        if not cb:
+            cb.append(_progress_callback("irradiance cache", bars))
+        if cb[0]:
+            cb[0](done, total)
 
     try:
         return stages.build(run, rows, cs, rays=True, progress=update if progress else None)
     finally:
-        if bar and bar[0]:
-            bar[0].stop()
+        for b in bars:
+            b.stop()
 
 
 def _refine(run, job, org, dirs, tmax, idx, first, k, npix, settings, t0):
@@ -243,13 +246,17 @@ def _irradiance_at_hits(scene, org, dirs, tmax, settings, progress, runner):
     return np.asarray(res.rgb), np.asarray(res.rgb_stderr), np.asarray(res.samples), ok
 
 
-def _progress_callback(what: str):
-    """A rich progress bar on stderr as a callback progress(done, total); None if no rich."""
+def _progress_callback(what: str, bars: list | None = None):
+    """A rich progress bar on stderr as a callback progress(done, total); None if no rich.
+    ``bars`` gets the bar before it starts, for the caller to stop however the work ends
+    (a Ctrl-C inside ``start`` included: a running bar holds stderr)."""
     try:
         from rich.progress import Progress
     except ImportError:
         return None
     bar = Progress(transient=True)
+    if bars is not None:
+        bars.append(bar)
     task = bar.add_task(what, total=1)
     bar.start()
 
@@ -269,8 +276,9 @@ def _radiance_chunks(run, job: RayPaths, org, dirs, tmax, progress: bool):
     tasks = [(np.arange(a, min(n, a + CHUNK_RAYS)), i)
              for i, a in enumerate(range(0, n, CHUNK_RAYS))]
     out_rgb, out_se, out_n = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n, dtype=np.int64)
-    update = _progress_callback("rendering") if progress else None
+    bars: list = []
     try:
+        update = _progress_callback("rendering", bars) if progress else None
         for (i, _), (rgb, se, ns) in zip(tasks, run.map(job, rows, tasks)):
             out_rgb[i] = rgb
             out_se[i] = se
@@ -278,6 +286,6 @@ def _radiance_chunks(run, job: RayPaths, org, dirs, tmax, progress: bool):
             if update:
                 update(int(i[-1]) + 1, n)
     finally:
-        if update:
-            update.stop()
+        for b in bars:
+            b.stop()
     return out_rgb, out_se, out_n
