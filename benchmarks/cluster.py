@@ -121,11 +121,12 @@ def main() -> int:
 
     from distributed import Client, LocalCluster
 
+    import daylum.drivers
     import daylum.scene
     import daylum.trace
     from daylum.cluster import dask_runner, worker
     from daylum.cluster.package import pack, rebuild
-    from daylum.trace.settings import make_settings
+    from daylum.drivers.runner import Worker
 
     (WORK / "lib").mkdir(parents=True, exist_ok=True)
     main_file = WORK / "floor.rad"
@@ -147,7 +148,7 @@ def main() -> int:
         sc2 = rebuild(pkg, Path(tmp))
         t_rebuild = time.perf_counter() - t
         t = time.perf_counter()
-        worker._new_context(sc2, make_settings(**kw))
+        Worker(sc2).context()
         t_ctx = time.perf_counter() - t
     print(f"scene: {len(scene.surfaces)} surfaces, {len(pkg.files)} files, "
           f"{pkg.raw_bytes / 1e3:.0f} kB -> {pkg.nbytes / 1e3:.0f} kB shipped; load "
@@ -172,9 +173,9 @@ def main() -> int:
             c0 = worker_cpu(client)
             t = time.perf_counter()
             if kind == "local":
-                res = daylum.trace.irradiance(scene, s, workers=2, **kw)
+                res = daylum.drivers.irradiance(scene, s, workers=2, **kw)
             else:
-                res = daylum.trace.irradiance(scene, s, runner=runner, **kw)
+                res = daylum.drivers.irradiance(scene, s, runner=runner, **kw)
             runs[kind].append(time.perf_counter() - t)
             cpu[kind].append(worker_cpu(client) - c0)
             results.append(res)
@@ -182,7 +183,7 @@ def main() -> int:
     finally:
         client.close()
         cluster.close()
-    from daylum.trace.grid import CHUNK_LANES
+    from daylum.drivers.passes import CHUNK_LANES
 
     same = all(np.array_equal(getattr(results[0], f), getattr(r, f)) for r in results[1:]
                for f in ("rgb", "rgb_stderr", "lux_stderr", "samples"))

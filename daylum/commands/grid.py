@@ -103,6 +103,7 @@ def run(args) -> int:
         if sys.stdin.isatty():
             raise UsageError("give --points FILE or pipe sensor points on standard input")
         sensors = read_points(sys.stdin)
+    import daylum.drivers
     import daylum.scene
     import daylum.trace
     from daylum.sky.checks import number_warnings
@@ -149,7 +150,7 @@ def run(args) -> int:
         print(f"daylum grid: warning: {w}", file=sys.stderr)
     progress, bar = _progress_bar(len(sensors))
     try:
-        res = daylum.trace.irradiance(scene, sensors, progress=progress, **settings)
+        res = daylum.drivers.irradiance(scene, sensors, progress=progress, **settings)
     finally:
         if bar is not None:
             bar.stop()
@@ -213,7 +214,7 @@ def _metadata(args, res, sky) -> dict:
     import datetime
     import shlex
 
-    from daylum import __version__
+    from daylum.core.version import __version__
     from daylum.results.grid_output import bounce_policy, rms_relative_error
 
     st = res.settings

@@ -81,7 +81,6 @@ def basis_context(ctx):
         b = Context(with_basis_sky(ctx.scene))
         b._basis_ready = True
         ctx._basis_ctx = b
-    b.rr_depth = getattr(ctx, "rr_depth", 3)
     return b
 
 
@@ -229,8 +228,8 @@ class Accumulator:
 
 @dataclass(frozen=True)
 class Stage:
-    """The grid stage of a coefficient task: ``daylum.trace.grid`` hands chunks whose
-    settings carry it to :func:`basis_chunk`."""
+    """What a coefficient task computes (the annual study's job,
+    ``daylum.drivers.coefficients``, carries it to :func:`basis_chunk`)."""
 
     bins: SkyBins
     kind: str = "basis"
@@ -241,23 +240,22 @@ class Stage:
     sun: object = None
 
 
-def basis_chunk(ctx, sensors, idx, passes, settings) -> np.ndarray:
+def basis_chunk(ctx, sensors, idx, passes, settings, stage) -> np.ndarray:
     """Coefficient sums (len(idx), len(passes), 2, bins.n [+ sun_bins.n]) float32 of sensors
-    idx for the
-    given pass numbers (each pass ``settings.batch`` paths; random streams as the grid's);
-    with ``stage.sun``, the sensors' direct-sun factors (h, len(idx)) instead."""
+    idx for the given pass numbers (each pass ``settings.batch`` paths; random streams as the
+    grid's); with ``stage.sun``, the sensors' direct-sun factors (h, len(idx)) instead."""
     from daylum.core.rng import sensor_streams
     from daylum.trace.integrator import trace_sensors
 
     ctx = basis_context(ctx)
-    if settings.stage.sun is not None:
-        return sun_transmittance(ctx, sensors[idx], settings.stage.sun)
-    bins = settings.stage.bins
+    if stage.sun is not None:
+        return sun_transmittance(ctx, sensors[idx], stage.sun)
+    bins = stage.bins
     b = settings.batch
     ns, npass = len(idx), len(passes)
     si, keys, qmc = sensor_streams(settings.seed, idx, passes, b)
     group = np.arange(len(si)) // b
-    ctx.sky_basis = Accumulator(bins, group, ns * npass, settings.stage.sun_bins)
+    ctx.sky_basis = Accumulator(bins, group, ns * npass, stage.sun_bins)
     try:
         trace_sensors(ctx, sensors[si, :3], sensors[si, 3:6], keys, settings, qmc=qmc)
         return ctx.sky_basis.result((ns, npass)).astype(np.float32)

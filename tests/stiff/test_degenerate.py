@@ -21,10 +21,9 @@ DIRECT = LUX * 1000 * sphere_factor((0, 0, 0), (0, 0, 1), (0, 0, 2), 0.05)
 
 
 def _irr(text, S):
+    import daylum.drivers
     import daylum.scene
-    import daylum.trace
-
-    return daylum.trace.irradiance(daylum.scene.load_text(text), np.asarray(S, float),
+    return daylum.drivers.irradiance(daylum.scene.load_text(text), np.asarray(S, float),
                                    samples=256, target_error=0)
 
 

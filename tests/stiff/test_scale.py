@@ -15,11 +15,10 @@ from tests.support.closed_forms import LUX, polygon_factor
 
 
 def _run(offset, scale, **kw):
+    import daylum.drivers
     import daylum.scene
-    import daylum.trace
-
     text, S = room(offset, scale)
-    r = daylum.trace.irradiance(daylum.scene.load_text(text), S, samples=256, target_error=0,
+    r = daylum.drivers.irradiance(daylum.scene.load_text(text), S, samples=256, target_error=0,
                                 workers=1, **kw)
     return S, r
 

@@ -32,11 +32,10 @@ def _sun(d):
 
 
 def _daylum(folder, sensors, **kw):
+    import daylum.drivers
     import daylum.scene
-    import daylum.trace
-
     sc = daylum.scene.load(folder / "s.rad")
-    res = daylum.trace.irradiance(sc, np.asarray(sensors, float), workers=1, seed=2, **kw)
+    res = daylum.drivers.irradiance(sc, np.asarray(sensors, float), workers=1, seed=2, **kw)
     return res.rgb, res.rgb_stderr
 
 

@@ -54,12 +54,11 @@ PARAMS = [pytest.param(d, id=d.name) for d in CASES]
 
 @pytest.mark.parametrize("case", PARAMS)
 def test_case_at_default_settings(case):
-    """daylum.trace.irradiance with default settings is within each sensor's tolerance."""
+    """daylum.drivers.irradiance with default settings is within each sensor's tolerance."""
+    import daylum.drivers
     import daylum.scene
-    import daylum.trace
-
     sensors, exp, tol, labels = _load(case)
-    res = daylum.trace.irradiance(daylum.scene.load(case / "scene.rad"), sensors)
+    res = daylum.drivers.irradiance(daylum.scene.load(case / "scene.rad"), sensors)
     assert np.all(np.isfinite(res.lux)) and np.all(res.lux >= 0)
     # at the default 1 % target error a 2 % tolerance is 2 standard errors: a sensor may
     # miss it by chance, but then not by 4 of its standard errors, nor with an error bar far
