@@ -21,7 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
+from daylum.annual.glare import dgps, dgps_stderr, glare_columns
+from daylum.annual.metrics import daylight_hours
 from daylum.errors import DataError, UsageError
+from daylum.results.gridvalues import GridValues
 
 FORMAT = "daylum annual results"
 VERSION = 1
@@ -109,7 +112,6 @@ def write_results(folder, weather, sensors, illuminance, direct_sun, occupied, m
     glare : AnnualGlare of view points (``daylum.annual.glare``) or None, with
     view_illuminance and view_stderr (nh, nv) lux, the views' Ev and its standard error
     """
-    from daylum.annual.metrics import daylight_hours
 
     dest = Path(folder)
     check_output_folder(dest)
@@ -181,7 +183,6 @@ def write_results(folder, weather, sensors, illuminance, direct_sun, occupied, m
 
 def _write_views(tmp: Path, weather, glare, ev, ev_se, metrics) -> list[str]:
     """The views' files of annual glare: Ev, DGPs (and errors), dgp.csv, views.tsv."""
-    from daylum.annual.glare import dgps, dgps_stderr, glare_columns
 
     files = ["view_illuminance.npy", "dgp.npy", "views.tsv"]
     np.save(tmp / "view_illuminance.npy", ev)
@@ -405,7 +406,6 @@ def is_sensors_table(path: str) -> bool:
 def metric_grid(values: str, metric: str):
     """(GridValues of one sensors.tsv column, its unit) for ``daylum falsecolor --metric``;
     ``values`` is the sensors.tsv or the results folder holding it."""
-    from daylum.results.gridvalues import GridValues
 
     p = Path(values)
     if p.is_dir():

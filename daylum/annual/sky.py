@@ -17,7 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from daylum.sky import perez_model as pm
-from daylum.sky.gendaylit import WHITE_EFFICACY
+from daylum.sky.gendaylit import (
+    WHITE_EFFICACY,
+    GendaylitOptions,
+    compute_gendaylit,
+    format_gendaylit,
+)
+from daylum.sky.options import When
 
 SUN_OMEGA = 2 * math.pi * (1 - math.cos(math.radians(pm.HALF_SUN_ANGLE)))
 
@@ -38,8 +44,6 @@ class HourlySkies:
 
 def hour_options(weather, i: int, ground_reflectance: float = 0.2):
     """gendaylit options (``-W``) for hour i of an AnnualWeather."""
-    from daylum.sky.gendaylit import GendaylitOptions
-    from daylum.sky.options import When
 
     m, d, h = int(weather.month[i]), int(weather.day[i]), float(weather.hour[i])
     dn, dh = float(weather.dni[i]), float(weather.dhi[i])
@@ -55,7 +59,6 @@ def hour_options(weather, i: int, ground_reflectance: float = 0.2):
 
 def hour_sky(weather, i: int, ground_reflectance: float = 0.2):
     """daylum's gendaylit sky (``PerezSky``) of hour i."""
-    from daylum.sky.gendaylit import compute_gendaylit
 
     return compute_gendaylit(hour_options(weather, i, ground_reflectance))
 
@@ -63,7 +66,6 @@ def hour_sky(weather, i: int, ground_reflectance: float = 0.2):
 def hour_sky_text(weather, i: int, ground_reflectance: float = 0.2) -> str:
     """Scene text of hour i: gendaylit's output with its sky and ground glows (what a
     single-sky ``daylum grid`` run of that hour uses)."""
-    from daylum.sky.gendaylit import format_gendaylit
 
     text = format_gendaylit(hour_sky(weather, i, ground_reflectance))
     return text + ("\nskyfunc glow sky_glow\n0\n0\n4 1 1 1 0\n\nsky_glow source sky\n0\n0\n"

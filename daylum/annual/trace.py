@@ -34,8 +34,14 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from daylum.annual.sky import hourly_skies
+from daylum.drivers.coefficients import Coefficients
+from daylum.drivers.passes import CHUNK_LANES, chunks
+from daylum.drivers.runner import LocalRunner
 from daylum.errors import SceneError, UsageError
-from daylum.trace.basis import SkyBins, Stage
+from daylum.scene import material_of
+from daylum.trace.basis import SkyBins, Stage, scene_sky, with_basis_sky
+from daylum.trace.integrator import Context
+from daylum.trace.settings import make_settings
 
 GROUPS = 4  # pass groups for the hourly standard errors
 BLOCK = 2048  # sensors traced and turned into hours together
@@ -62,7 +68,6 @@ class AnnualTrace:
 def prepare(scene, ignore_scene_sky: bool = False, what: str = "scene"):
     """The scene with the basis sky, and warnings. A scene with its own sky or sun (a
     ``source`` that emits) is an error, or loses them with a warning (ignore_scene_sky)."""
-    from daylum.trace.basis import scene_sky, with_basis_sky
 
     warns = []
     sky = scene_sky(scene)
@@ -74,7 +79,6 @@ def prepare(scene, ignore_scene_sky: bool = False, what: str = "scene"):
                              "--ignore-scene-sky", p.file, p.line)
         names = ", ".join(f"'{s.prim.id}'" for s in sky)
         warns.append(f"{p.file}:{p.line}: the {what}'s own sky and sun ({names}) are ignored")
-    from daylum.scene import material_of
 
     def kind(s):
         m = material_of(s.modifier)
@@ -130,8 +134,6 @@ def _trace_block(runner, rows, settings, st, probe, progress, t0):
     """Passes over rows (k, 6) of the basis stage st until each sensor's annual check value
     reaches the target error (see ``daylum.drivers.passes``); returns the block's
     _Coefficients."""
-    from daylum.drivers.coefficients import Coefficients
-    from daylum.drivers.passes import chunks
 
     n = len(rows)
     job = Coefficients(settings, st)
@@ -163,8 +165,6 @@ def _trace_block(runner, rows, settings, st, probe, progress, t0):
 def _sun_rays(run, rows, settings, st, dirs) -> np.ndarray:
     """Direct-sun factors (h, k) of sensors rows (k, 6) for sun directions dirs (h, 3)
     (``daylum.trace.basis.sun_transmittance``), run as tasks of the runner."""
-    from daylum.drivers.coefficients import Coefficients
-    from daylum.drivers.passes import CHUNK_LANES
 
     per = max(1, CHUNK_LANES // max(1, 9 * len(dirs)) * 16)
     per = max(1, min(per, -(-len(rows) // (2 * run.nworkers))))
@@ -223,9 +223,6 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
     (default all). kw : tracer settings (samples, target_error, max_samples, time_limit,
     seed, workers, bounces).
     """
-    from daylum.drivers.runner import LocalRunner
-    from daylum.trace.integrator import Context
-    from daylum.trace.settings import make_settings
 
     t0 = time.perf_counter()
     sensors = np.array(sensors, dtype=np.float64).reshape(-1, 6)

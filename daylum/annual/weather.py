@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from daylum.errors import DataError
-from daylum.sky.epw import check_site, parse_number
+from daylum.sky.epw import check_site, parse_number, read_epw
 
 DAYS_IN_MONTH = (31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31)
 MISSING_IRRADIANCE = 9999.0  # the .epw code; a .wea written from a bad .epw carries it too
@@ -102,7 +102,6 @@ def read_weather(path: str | Path) -> AnnualWeather:
 # -- .epw: the existing reader of daylum sky --epw, then the annual checks ----------------------
 
 def _read_epw(path: str) -> AnnualWeather:
-    from daylum.sky.epw import read_epw
 
     w = read_epw(path)
     hours = w.hours

@@ -12,21 +12,21 @@ imported only when a runner is made. See docs/cluster.md.
 
 from __future__ import annotations
 
+from daylum.cluster import package, runner
+from daylum.cluster.runner import dask_runner as _make
+
 
 def dask_runner(client=None, **kw):
     """A runner factory for daylum.drivers.irradiance (see daylum.cluster.runner.dask_runner)."""
-    from daylum.cluster.runner import dask_runner as _make
 
     return _make(client, **kw)
 
 
 def __getattr__(name):
     if name in ("ChunkError", "DaskRunner", "connect"):
-        from daylum.cluster import runner
 
         return getattr(runner, name)
     if name in ("ScenePackage", "pack"):
-        from daylum.cluster import package
 
         return getattr(package, name)
     raise AttributeError(name)

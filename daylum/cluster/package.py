@@ -20,7 +20,9 @@ import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from daylum.core.version import __version__
 from daylum.errors import DaylumError
+from daylum.rad.search import LIB_DIR
 from daylum.scene.meshnames import mesh_file
 
 
@@ -85,7 +87,6 @@ def software() -> dict:
     """What decides the numbers: Python, numpy, embreex, daylum version and its sources."""
     import numpy
 
-    from daylum.core.version import __version__
 
     try:
         import embreex
@@ -164,7 +165,6 @@ def _mesh_file(prim, scene):
 
 
 def _search_dirs(top: list[str], search_path) -> list[str]:
-    from daylum.rad.search import LIB_DIR
 
     dirs = [absolute(p) for p in (search_path or ())]
     dirs += [os.path.dirname(p) for p in top]

@@ -19,6 +19,8 @@ import uuid
 
 import numpy as np
 
+from daylum.cluster.package import pack
+from daylum.cluster.worker import hold, run_chunk
 from daylum.errors import DaylumError, UsageError
 
 CONNECT_TIMEOUT = float(os.environ.get("DAYLUM_SCHEDULER_TIMEOUT", "20"))  # seconds to connect
@@ -82,7 +84,6 @@ class DaskRunner:
 
     def __init__(self, scene, settings, ctx=None, *, client, package, retries: int = 2,
                  own_client: bool = False):
-        from daylum.cluster.worker import hold
 
         self.client = client
         self.package = package
@@ -102,7 +103,6 @@ class DaskRunner:
 
     def map(self, job, rows, tasks):
         """``job``'s result per task (idx, value), yielded in task order."""
-        from daylum.cluster.worker import run_chunk
 
         self.calls += 1
         keys = [f"daylum-chunk-{self.run_id}-{self.calls}-{k}" for k in range(len(tasks))]
@@ -199,7 +199,6 @@ def dask_runner(client=None, *, scheduler: str | None = None, paths=(),
     ``daylum.cluster.package.pack`` beforehand. A runner made from ``scheduler`` opens its own
     client and closes it when the run ends.
     """
-    from daylum.cluster.package import pack
 
     if client is None and not scheduler:
         raise UsageError("give a dask client or a scheduler address")

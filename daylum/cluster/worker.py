@@ -21,6 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
+from daylum.cluster.package import rebuild, unmirror
+from daylum.drivers.runner import Worker
+from daylum.errors import DaylumError
+
 MAX_SCENES = 3  # scenes kept per worker process (least recently used dropped)
 
 _CACHE: OrderedDict = OrderedDict()  # package key -> _Entry
@@ -89,8 +93,6 @@ def _tune_malloc() -> None:
 
 def entry(pkg) -> _Entry:
     """The cached context of ``pkg`` in this process, built on first use."""
-    from daylum.cluster.package import rebuild
-    from daylum.drivers.runner import Worker
 
     folder = folder_of(pkg)
     with _LOCK:
@@ -127,7 +129,6 @@ def run_chunk(pkg, job, rows, idx, arg):
     errors) come back as values, since retrying them cannot help; anything else raises and is
     retried by dask.
     """
-    from daylum.errors import DaylumError
 
     idx = np.asarray(idx, dtype=np.int64)
     try:
@@ -142,7 +143,6 @@ def run_chunk(pkg, job, rows, idx, arg):
 
 def _describe(err, root: Path) -> dict:
     """A picklable description of a DaylumError (file names mapped back to the driver's)."""
-    from daylum.cluster.package import unmirror
 
     base = str(root / "f")
 

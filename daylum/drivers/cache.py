@@ -21,6 +21,7 @@ import numpy as np
 from daylum.core.rng import Dim, lane_keys, uniform
 from daylum.core.sampling import cosine_hemisphere, dot
 from daylum.drivers.passes import SensorPaths, chunks, passes
+from daylum.geometry.hits import offset_origins
 from daylum.trace.cache import IrradianceCache, cacheable
 
 #: grids with at least this many sensors use the cache when ``cache`` is "auto"
@@ -48,7 +49,6 @@ def _cosine_rays(ctx, rows, idx, seed, count):
     """``count`` cosine-distributed rays from each of the points rows (x y z nx ny nz, row k
     is row idx[k] of the whole set), keyed by (seed, row, ray): their directions
     (len(idx)*count, 3) and first hits."""
-    from daylum.geometry.hits import offset_origins
 
     si = np.repeat(idx, count)
     keys = lane_keys(seed, si, np.zeros_like(si), np.tile(np.arange(count), len(idx)))

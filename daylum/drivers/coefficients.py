@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from daylum.trace.basis import Stage
+from daylum.trace.basis import Stage, basis_chunk
 from daylum.trace.settings import Settings
 
 
@@ -26,7 +26,6 @@ class Coefficients:
     stage: Stage
 
     def __call__(self, worker, rows, idx, passes):
-        from daylum.trace.basis import basis_chunk
 
         idx = np.asarray(idx, dtype=np.int64)
         # basis_chunk reads rows at their indices; np.empty only touches those rows' pages

@@ -17,10 +17,15 @@ from dataclasses import replace
 
 import numpy as np
 
+from daylum.core.rng import lane_keys
 from daylum.drivers import cache as stages
 from daylum.drivers.passes import CHUNK_LANES, SensorPaths, passes
+from daylum.drivers.pool import worker_count
 from daylum.drivers.result import GridResult, RadianceResult
-from daylum.drivers.runner import local_runner
+from daylum.drivers.runner import Worker, local_runner
+from daylum.errors import UsageError
+from daylum.trace.bounds import bound_unseen
+from daylum.trace.integrator import trace_rays
 from daylum.trace.settings import make_settings
 
 use_cache = stages.use_cache
@@ -31,7 +36,6 @@ def _checked_sensors(sensors) -> np.ndarray:
     sensors = np.array(sensors, dtype=np.float64).reshape(-1, 6)
     norm = np.linalg.norm(sensors[:, 3:6], axis=1)
     if not (np.all(np.isfinite(sensors)) and np.all(norm > 0)):
-        from daylum.errors import UsageError
 
         raise UsageError("sensors must be finite numbers with non-zero directions")
     sensors[:, 3:6] /= norm[:, None]  # as rtrace: the direction's length does not matter
@@ -50,7 +54,6 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
     n = len(sensors)
     t0 = time.perf_counter()
     if runner is None and settings.nworkers > 1:  # never more processes than sensors
-        from daylum.drivers.pool import worker_count
 
         settings = replace(settings, workers=worker_count(settings.workers, n))
     if use_cache(settings, n):
@@ -65,7 +68,6 @@ def irradiance(scene, sensors, progress=None, ctx=None, runner=None, **kw) -> Gr
     info = settings.as_dict()
     info["cache_records"] = records
     info["timed_out"] = acc.timed_out
-    from daylum.trace.bounds import bound_unseen
 
     lux_stderr, raised = bound_unseen(scene, np.sqrt(acc.var_lux_mean), acc.nb * settings.batch)
     info["notes"] = [f"{raised} sensors saw no light from glows with maxrad 0 (never sampled "
@@ -104,8 +106,6 @@ def _sensor_passes(run, sensors, settings, progress, t0):
 def trace_radiance(ctx, org, dirs, settings, tmax=None, cache=None) -> RadianceResult:
     """Radiance along rays (org, unit dirs (n, 3)) in this process: ``settings.samples``
     paths per ray in passes (the batches of the error estimate); see :func:`radiance`."""
-    from daylum.core.rng import lane_keys
-    from daylum.trace.integrator import trace_rays
 
     t0 = time.perf_counter()
     n = len(org)
@@ -142,7 +142,6 @@ def radiance(scene, org, dirs, ctx=None, tmax=None, irr_cache=None, **kw) -> Rad
     a ray with nothing closer than tmax is black. irr_cache : an IrradianceCache at which
     paths end at their first plain diffuse hit (``daylum.drivers.cache.build``).
     """
-    from daylum.drivers.runner import Worker
 
     settings = make_settings(**kw)
     org = np.ascontiguousarray(org, dtype=np.float64).reshape(-1, 3)

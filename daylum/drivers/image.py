@@ -18,6 +18,7 @@ import numpy as np
 
 from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.drivers import cache as stages
+from daylum.drivers.grid import irradiance, trace_radiance
 from daylum.drivers.rays import pixel_positions, view_rays
 from daylum.drivers.runner import local_runner
 from daylum.trace.cache import IrradianceCache
@@ -88,7 +89,6 @@ class RayPaths:
     cache: IrradianceCache | None = None
 
     def __call__(self, worker, rows, idx, chunk):
-        from daylum.drivers.grid import trace_radiance
 
         st = replace(self.settings, seed=chunk_seed(self.seed, chunk))
         org = np.ascontiguousarray(rows[:, :3])
@@ -231,7 +231,6 @@ def _irradiance_at_hits(scene, org, dirs, tmax, settings, progress, runner):
     """Irradiance (n_hit, 3) W/m^2 and its stderr at the first hits of rays, normals turned
     towards the viewer; also the (n,) bool mask of rays that hit something."""
     import daylum.geometry
-    from daylum.drivers.grid import irradiance
 
     geom = daylum.geometry.build(scene)
     hits = geom.intersect(org, dirs, tmax=np.where(np.isfinite(tmax), tmax, np.inf))

@@ -15,8 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.core.rng import sensor_streams
 from daylum.core.units import rgb_to_lux
 from daylum.trace.cache import IrradianceCache
+from daylum.trace.integrator import trace_sensors
 from daylum.trace.settings import Settings
 
 CHUNK_LANES = 1 << 15  # paths traced together in one wavefront (2^16: +80 MB a process, no faster)
@@ -39,8 +41,6 @@ class SensorPaths:
     rest_only: bool = False
 
     def __call__(self, worker, rows, idx, passes):
-        from daylum.core.rng import sensor_streams
-        from daylum.trace.integrator import trace_sensors
 
         st = self.settings
         b = st.batch

@@ -22,6 +22,9 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from daylum.drivers.pool import forks, start_pool, stop_pool
+from daylum.trace.integrator import Context
+
 Task = tuple[np.ndarray, Any]
 
 
@@ -61,7 +64,6 @@ class Worker:
         if self._ctx is None:
             if self._error is not None:  # a scene that failed once fails again: not rebuilt
                 raise _rebuilt(*self._error)
-            from daylum.trace.integrator import Context
 
             try:
                 self._ctx = Context(self.scene)
@@ -98,7 +100,6 @@ class LocalRunner:
     every worker inherits it; spawned workers build their own from the scene."""
 
     def __init__(self, scene, settings, ctx=None):
-        from daylum.drivers.pool import forks, start_pool
 
         self.nworkers = settings.nworkers
         self.pool = None
@@ -116,7 +117,6 @@ class LocalRunner:
                               chunksize=1)
 
     def close(self, ok: bool = True) -> None:
-        from daylum.drivers.pool import stop_pool
 
         stop_pool(self.pool, ok)
         self.pool = None

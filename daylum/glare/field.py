@@ -16,6 +16,7 @@ import numpy as np
 from daylum.core.units import rgb_to_lux
 from daylum.drivers.rays import view_rays
 from daylum.errors import DataError
+from daylum.picture import read_picture
 from daylum.trace.view import TYPES, View, parse_view_line
 
 #: View types a glare evaluation accepts (fisheyes covering the half space in front).
@@ -125,7 +126,6 @@ def read_field(path, view: View | None = None) -> Field:
     """The Field of a Radiance picture file (its VIEW=, unless ``view`` is given)."""
     import os
 
-    from daylum.picture import read_picture
 
     pic = read_picture(path)
     file = os.fspath(path)

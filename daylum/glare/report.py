@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from daylum.core.units import RGB_Y_WEIGHTS, WHITE_EFFICACY
 from daylum.glare.detection import Detection, find_sources
 from daylum.glare.evaluate import GlareResult
 from daylum.glare.field import Field
+from daylum.picture import write_picture
 
 
 def report_text(result: GlareResult, source: str, view: str, width: int, height: int) -> str:
@@ -54,8 +56,6 @@ _COLOURS = np.array(
 def check_picture(path, field: Field, detection: Detection, view) -> None:
     """Write a picture of the field in grey with each glare source in a colour of the same
     luminance (evalglare -c)."""
-    from daylum.core.units import RGB_Y_WEIGHTS, WHITE_EFFICACY
-    from daylum.picture import write_picture
 
     _, labels, _ = find_sources(field, detection)
     grey = field.luminance / WHITE_EFFICACY

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.core.version import __version__
 from daylum.errors import DataError
 from daylum.fileio import atomic_write
 from daylum.picture.header import (
@@ -113,7 +114,6 @@ def read_picture(path: str | os.PathLike) -> Picture:
 
 
 def _default_software() -> str:
-    from daylum.core.version import __version__
 
     return f"daylum {__version__}"
 

@@ -25,6 +25,8 @@ import subprocess
 from pathlib import Path
 
 from daylum.errors import DaylumError, SceneError
+from daylum.rad.parser import parse_into
+from daylum.rad.primitive import Alias, Primitive
 
 COMMANDS: dict[str, str] = {
     "xform": "daylum.rad.xform:xform",
@@ -95,7 +97,6 @@ def split_pipeline(command: str) -> list[list[str]] | None:
 
 
 def _relocate(records: list, file: str, line: int) -> list:
-    from daylum.rad.primitive import Alias, Primitive
 
     out = []
     for r in records:
@@ -108,7 +109,6 @@ def _relocate(records: list, file: str, line: int) -> list:
 
 def _parse_output(text: str, name: str, *, file: str, line: int, cwd: Path | None,
                   allow_exec: bool, depth: int) -> list:
-    from daylum.rad.parser import parse_into
 
     recs: list = []
     errs: list = []

@@ -15,7 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from daylum.errors import DaylumError, SceneError
+from daylum.rad.parser import SceneErrors, parse_into, raise_errors, read_scene_text
 from daylum.rad.primitive import Alias, Primitive
+from daylum.rad.search import describe_search, find_file
 from daylum.rad.transform import Transform
 from daylum.textfile import read_text as _read_text
 
@@ -140,8 +142,6 @@ _FILE_CACHE: dict | None = None  # parsed files during one top-level xform (arra
 
 def _load_file(name: str, cwd: Path, expand: bool, allow_exec: bool, file: str, line: int,
                depth: int) -> list:
-    from daylum.rad.parser import parse_into, raise_errors, read_scene_text
-    from daylum.rad.search import describe_search, find_file
 
     path = find_file(name, [cwd])
     if path is None:
@@ -259,7 +259,6 @@ def _xform(argv: list[str], cwd: Path, allow_exec: bool, stdin: list | None, fil
 
 
 def _errors(errs):
-    from daylum.rad.parser import SceneErrors
 
     return SceneErrors(errs)
 
@@ -274,7 +273,6 @@ def _isnum(w: str) -> bool:
 
 def _argfile(argv, at, name, cwd, allow_exec, stdin, file, line, depth) -> list:
     """``-f file``: one logically separate xform per line, named NAME.K (or iK) as Radiance."""
-    from daylum.rad.search import find_file
 
     path = find_file(name, [cwd]) if name else None
     if path is None:

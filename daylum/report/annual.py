@@ -19,7 +19,9 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from daylum.errors import DataError, UsageError
+from daylum.annual.output import is_results_folder, read_results
+from daylum.core.version import __version__
+from daylum.errors import DataError, DaylumError, UsageError
 from daylum.report.criteria import (
     OPS,
     Criteria,
@@ -33,6 +35,13 @@ from daylum.report.criteria import (
     parse_params,
     read_targets,
 )
+from daylum.report.document import write_report
+from daylum.report.verdict import select_targets
+from daylum.results.gridvalues import GridValues
+from daylum.viz.palette import Scale, auto_scale
+from daylum.viz.plan_map import MapStyle, render_map
+from daylum.viz.png import encode_png
+from daylum.viz.scene_mesh import load_scene_mesh
 
 MARGIN_SE = 2.0
 _TOP_KEYS = {"schema", "name", "title", "source", "quantity", "evaluate", "note", "params",
@@ -42,7 +51,6 @@ _RULE_KEYS = {"figure", "op", "value", "text", "ref"}
 
 
 def is_annual_results(path: str) -> bool:
-    from daylum.annual.output import is_results_folder
 
     return os.path.isdir(path) and is_results_folder(path)
 
@@ -205,16 +213,10 @@ def _pictures(rep: AnnualReport, results, scene: list[str] | None) -> None:
     """DA and ASE maps of the sensors (falsecolour plans, off screen)."""
     import numpy as np
 
-    from daylum.errors import DaylumError
-    from daylum.results.gridvalues import GridValues
-    from daylum.viz.palette import Scale, auto_scale
-    from daylum.viz.plan_map import MapStyle, render_map
-    from daylum.viz.png import encode_png
 
     mesh = None
     if scene:
         try:
-            from daylum.viz.scene_mesh import load_scene_mesh
 
             mesh = load_scene_mesh(scene)
         except DaylumError as err:
@@ -241,9 +243,6 @@ def run(args) -> int:
     import shlex
     import sys
 
-    from daylum.annual.output import read_results
-    from daylum.report.document import write_report
-    from daylum.report.verdict import select_targets
 
     if not args.output.lower().endswith((".html", ".htm")):
         raise UsageError(f"-o {args.output}: the report is HTML (name it .html)")
@@ -276,7 +275,6 @@ def run(args) -> int:
             _pictures(rep, res, args.scene)
         reports.append(rep)
     overall = [v.verdict for r in reports for v in r.verdicts if v.target.level is not None]
-    from daylum.core.version import __version__
 
     command = "daylum report " + " ".join(shlex.quote(a) for a in sys.argv[2:]) \
         if len(sys.argv) > 1 and sys.argv[1] == "report" else "daylum report"

@@ -16,12 +16,18 @@ from pathlib import Path
 
 import numpy as np
 
+from daylum.core.version import __version__
 from daylum.errors import DaylumError, UsageError
+from daylum.fileio import atomic_write
 from daylum.report.chart import exceedance_svg
 from daylum.report.criteria import Criteria, Target
 from daylum.report.stats import CombinedStats, GridStats, grid_stats
 from daylum.report.verdict import TargetVerdict, best_level, judge_target
 from daylum.results.gridvalues import GridValues
+from daylum.viz.palette import Scale, auto_scale, nice_steps
+from daylum.viz.plan_map import MapStyle, render_map
+from daylum.viz.png import encode_png
+from daylum.viz.scene_mesh import load_scene_mesh
 
 #: Metadata keys shown first, in this order (others follow alphabetically).
 META_ORDER = ("grid", "scene", "sky", "settings", "quantity", "outside_lux", "points",
@@ -171,9 +177,6 @@ def draw_picture(rep: GridReport, grid: GridValues, targets: list[Target],
                  outside_lux: float | None = None) -> None:
     """Draw the grid's falsecolour pictures (plan and/or 3d) into rep.pictures (pyvista,
     off screen)."""
-    from daylum.viz.palette import auto_scale
-    from daylum.viz.plan_map import MapStyle, render_map
-    from daylum.viz.png import encode_png
 
     if grid.points is None:
         rep.picture_note = "no picture: the results have no sensor positions (give --points)"
@@ -181,7 +184,6 @@ def draw_picture(rep: GridReport, grid: GridValues, targets: list[Target],
     mesh = None
     if scene_paths:
         try:
-            from daylum.viz.scene_mesh import load_scene_mesh
 
             mesh = load_scene_mesh(scene_paths)
         except DaylumError as err:
@@ -192,7 +194,6 @@ def draw_picture(rep: GridReport, grid: GridValues, targets: list[Target],
     if top is None:
         scale = auto_scale(grid.values, unit=grid.unit, marks=marks)
     else:
-        from daylum.viz.palette import Scale, nice_steps
 
         scale = Scale(top=top, steps=nice_steps(top), unit=grid.unit,
                       over=bool(np.max(grid.values) > top))
@@ -210,7 +211,6 @@ def draw_picture(rep: GridReport, grid: GridValues, targets: list[Target],
 def report_context(reports: list[GridReport], criteria: Criteria, targets: list[Target],
                    *, title: str, command: str) -> dict:
     """Everything the template and the JSON need."""
-    from daylum.core.version import __version__
 
     overall = [v.verdict for r in reports for v in r.verdicts]
     known = all(r.summary["area_m2"] is not None for r in reports)
@@ -257,7 +257,6 @@ def write_report(ctx: dict, html_path: str, json_path: str | None,
     """Render the HTML template and the JSON summary, each written atomically."""
     import jinja2
 
-    from daylum.fileio import atomic_write
 
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(templates_dir())),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),

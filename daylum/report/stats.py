@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from daylum.errors import UsageError
 from daylum.results.gridvalues import GridValues
 from daylum.results.weights import sensor_weights
 
@@ -180,7 +181,6 @@ class CombinedStats:
                           f"{name} over all combined results (no error estimate)") \
                 if self.stderr is None else one.figure(name)
         else:
-            from daylum.errors import UsageError
 
             raise UsageError(f"figure '{name}' is not defined for combined results "
                              "(--combine all judges area shares only)")

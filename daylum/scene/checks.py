@@ -12,6 +12,7 @@ from collections import Counter
 import numpy as np
 
 from daylum.errors import SceneError
+from daylum.rad.search import LIB_DIR
 from daylum.scene.geometry_stats import polygon_groups, polygon_quality, surface_bounds
 from daylum.scene.geometry_stats import transformed_bounds as _tb
 from daylum.scene.meshnames import mesh_file, modifier_named, usemtl_names
@@ -261,7 +262,6 @@ def explain(scene: Scene) -> list[str]:
         elif material_of(s.modifier) is None:
             out.append(f"{s.prim.file}:{s.prim.line}: {s.prim.type} '{s.prim.id}' is left out: "
                        "its modifier chain has no material (rtrace lets rays through it too)")
-    from daylum.rad.search import LIB_DIR
 
     for m in scene.modifiers:
         for f, kind in zip(m.files, m.spec.file_kinds):

@@ -19,6 +19,8 @@ from daylum.rad.parser import parse_into, read_scene_text
 from daylum.rad.primitive import Alias, Primitive
 from daylum.rad.search import describe_search, find_file
 from daylum.rad.transform import Transform
+from daylum.rad.xform import recording_reads
+from daylum.scene.checks import scene_warnings
 from daylum.scene.model import Instance, Modifier, Scene, SurfaceBuilder
 from daylum.scene.references import find_loops, raise_all
 from daylum.scene.registry import TYPES, TypeSpec
@@ -68,7 +70,6 @@ class _Loader:
                 self.errors.append(e)
                 continue
             files.append(p)
-            from daylum.rad.xform import recording_reads
 
             with recording_reads() as read:  # xform argument files, comment-only files
                 parse_into(text, str(p), records, self.errors, cwd=p.parent,
@@ -141,7 +142,6 @@ class _Loader:
         del defs["void"]
         self.bind_late(late, defs)
         self.check_loops(modifiers)
-        from daylum.scene.checks import scene_warnings
 
         seen = set()
         allfiles = []

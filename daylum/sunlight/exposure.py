@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.geometry import build
+from daylum.materials.table import compile_materials
 from daylum.sky.sun import (
     DEG,
     altitude_azimuth,
@@ -27,6 +29,8 @@ from daylum.sky.sun import (
     classic_time_adjust,
     day_of_year,
 )
+from daylum.trace import antimatter
+from daylum.trace.shadow import transmit
 
 #: EN 17037 levels of exposure to sunlight: (name, hours at least).
 LEVELS = (("high", 4.0), ("medium", 3.0), ("minimum", 1.5))
@@ -88,10 +92,6 @@ def exposure(
 ) -> list[Exposure]:
     """Exposure to sunlight of points (n, 6: x y z and the unit direction facing out of the
     window) on month/day; one Exposure per point."""
-    from daylum.geometry import build
-    from daylum.materials.table import compile_materials
-    from daylum.trace import antimatter
-    from daylum.trace.shadow import transmit
 
     hours, dirs, alt = sun_samples(site, month, day, step_minutes)
     up = alt > min_altitude

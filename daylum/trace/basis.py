@@ -27,7 +27,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from daylum.core.rng import sensor_streams
+from daylum.core.sampling import frame
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
+from daylum.errors import UsageError
+from daylum.geometry.hits import offset_origins
+from daylum.trace.integrator import Context, trace_sensors
+from daylum.trace.shadow import transmit
 
 #: patches per Tregenza row (12 deg bands from the horizon up), then the zenith cap
 TREGENZA = (30, 30, 24, 24, 18, 12, 6)
@@ -76,7 +82,6 @@ def basis_context(ctx):
         if any(s.prim.id == BASIS_ID for s in ctx.scene.surfaces) and not scene_sky(ctx.scene):
             ctx._basis_ready = True
             return ctx
-        from daylum.trace.integrator import Context
 
         b = Context(with_basis_sky(ctx.scene))
         b._basis_ready = True
@@ -137,7 +142,6 @@ class SkyBins:
 
     def __post_init__(self):
         if self.mf < 1 or self.ground_mf < 1:
-            from daylum.errors import UsageError
 
             raise UsageError("sky subdivisions (MF) must be 1 or more")
         object.__setattr__(self, "_up", _Layout(self.mf))
@@ -244,8 +248,6 @@ def basis_chunk(ctx, sensors, idx, passes, settings, stage) -> np.ndarray:
     """Coefficient sums (len(idx), len(passes), 2, bins.n [+ sun_bins.n]) float32 of sensors
     idx for the given pass numbers (each pass ``settings.batch`` paths; random streams as the
     grid's); with ``stage.sun``, the sensors' direct-sun factors (h, len(idx)) instead."""
-    from daylum.core.rng import sensor_streams
-    from daylum.trace.integrator import trace_sensors
 
     ctx = basis_context(ctx)
     if stage.sun is not None:
@@ -285,8 +287,6 @@ def _disc_offsets(k: int, rim: bool):
 
 def _towards(ctx, P, N, eps, D):
     """Luminance transmittance x cos (m,) of shadow rays from P along D (m, 3)."""
-    from daylum.geometry.hits import offset_origins
-    from daylum.trace.shadow import transmit
 
     cos = np.einsum("ij,ij->i", D, N)
     out = np.zeros(len(P))
@@ -314,7 +314,6 @@ def sun_transmittance(ctx, sensors, dirs) -> np.ndarray:
     out = np.zeros((h, n), np.float32)
     if n == 0 or h == 0:
         return out
-    from daylum.core.sampling import frame
 
     dirs = np.asarray(dirs, float)
     tu, tv = frame(dirs)
