@@ -21,6 +21,9 @@ import os
 import sys
 import warnings
 
+from daylum.fileio import describe_oserror
+from daylum.textfile import ENCODING, ERRORS
+
 
 def _quiet_stdout() -> None:
     """Point standard output at the null device so the exit-time flush cannot fail again."""
@@ -35,7 +38,6 @@ def _quiet_stdout() -> None:
 def _text_streams() -> None:
     """Standard input, output and error follow the text rule of daylum.textfile (exact
     bytes: a latin-1 name in a message is the byte of the file)."""
-    from daylum.textfile import ENCODING, ERRORS
 
     for stream in (sys.stdin, sys.stdout, sys.stderr):
         try:
@@ -90,7 +92,6 @@ def guarded(run, error_type, command: str | None = None) -> int:
         if err.errno == errno.EPIPE:
             _quiet_stdout()
             return 141
-        from daylum.fileio import describe_oserror
 
         name = err.filename if err.filename is not None else None
         if name is None and err.errno == errno.ENOSPC:

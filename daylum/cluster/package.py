@@ -20,6 +20,7 @@ import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import daylum.scene
 from daylum.core.version import __version__
 from daylum.errors import DaylumError
 from daylum.rad.search import LIB_DIR
@@ -272,8 +273,6 @@ def check_software(pkg: ScenePackage) -> None:
 
 def rebuild(pkg: ScenePackage, root: Path):
     """Write the files under ``root`` and load the Scene from there; checks the rebuild."""
-    import daylum.scene
-
     check_software(pkg)
     write_files(pkg, root)
     top = [mirror(root, p) for p in pkg.top]

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+import daylum.geometry
 from daylum.core.units import RGB_Y_WEIGHTS
 from daylum.drivers import cache as stages
 from daylum.drivers.grid import irradiance, trace_radiance
@@ -230,8 +231,6 @@ def _refine(run, job, org, dirs, tmax, idx, first, k, npix, settings, t0):
 def _irradiance_at_hits(scene, org, dirs, tmax, settings, progress, runner):
     """Irradiance (n_hit, 3) W/m^2 and its stderr at the first hits of rays, normals turned
     towards the viewer; also the (n,) bool mask of rays that hit something."""
-    import daylum.geometry
-
     geom = daylum.geometry.build(scene)
     hits = geom.intersect(org, dirs, tmax=np.where(np.isfinite(tmax), tmax, np.inf))
     ok = np.asarray(hits.hit)

@@ -20,6 +20,7 @@ import numpy as np
 from daylum.errors import DaylumError, MultipleErrors, SceneError
 from daylum.rad.primitive import Alias, Primitive, finish
 from daylum.rad.tokens import Incomplete, explain_failure, newlines, positions, scan
+from daylum.textfile import decode
 
 Record = Primitive | Alias
 
@@ -110,7 +111,7 @@ def _special_lines(text: str) -> list[int]:
 def parse_into(text: str, file: str, out: list, errors: list, *, cwd: Path | None,
                allow_exec: bool, first_line: int = 1, depth: int = 0) -> None:
     """Parse ``text``, appending records to ``out`` and problems to ``errors``."""
-    from daylum.rad.commands import expand_command
+    from daylum.rad.commands import expand_command  # deferred: it imports this module
 
     pos = 0
     line = first_line
@@ -202,8 +203,6 @@ def read_scene_text(path: Path, named_by: str | None = None) -> str:
             raise SceneError(f"'{path}' is a Radiance {fmt} file (a picture or data), not a "
                              "scene description", named_by)
         raise SceneError(f"'{path}' is a binary file, not a scene description", named_by)
-    from daylum.textfile import decode
-
     return decode(data)
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+import daylum.scene
 from daylum.errors import UsageError
 
 
@@ -98,10 +99,6 @@ def daylight_factor_scene(paths, *, allow_exec: bool = False, search_path=None,
     sky, ground glow and sun) is left out, and each one left out is named in ``notes`` (for the
     command to print). Emitting geometry (luminaires) is kept, and a note says it adds to E_in.
     """
-    # deferred: an upward import (the scene loader runs sky.generators, so sky sits below
-    # scene); this scene-loading step belongs with the drivers, not in sky/
-    import daylum.scene
-
     df = daylight_factor_sky(outside_lux, ground_reflectance)
     with tempfile.TemporaryDirectory(prefix="daylum-df-") as tmp:
         sky_file = Path(tmp) / "daylight_factor_sky.rad"

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import daylum.scene
 from daylum.core.rng import sensor_streams
 from daylum.core.sampling import frame
 from daylum.core.units import RGB_Y_WEIGHTS as LUM
@@ -59,8 +60,6 @@ def scene_sky(scene) -> list:
 def with_basis_sky(scene):
     """The scene without its own sky and sun (``scene_sky``), with the basis sky."""
     from dataclasses import replace
-
-    import daylum.scene
 
     own = {id(s) for s in scene_sky(scene)}
     if any(s.prim.id == BASIS_ID for s in scene.surfaces) and not own:

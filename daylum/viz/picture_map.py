@@ -13,6 +13,7 @@ import numpy as np
 from daylum.core.units import RGB_Y_WEIGHTS, WHITE_EFFICACY
 from daylum.viz.legend import add_legend
 from daylum.viz.palette import Scale
+from daylum.viz.plan_map import import_pyvista, lookup_table
 
 
 def picture_luminance(rgb: np.ndarray, exposure: float = 1.0,
@@ -24,7 +25,6 @@ def picture_luminance(rgb: np.ndarray, exposure: float = 1.0,
 def render_picture_map(lum: np.ndarray, scale: Scale, *, contours: tuple[float, ...] = (),
                        min_height: int = 300) -> np.ndarray:
     """Falsecolour picture (H, W, 3) uint8 of a luminance map (h, w), row 0 at the top."""
-    from daylum.viz.plan_map import import_pyvista
 
     pv = import_pyvista(False)
     h, w = lum.shape
@@ -39,7 +39,6 @@ def render_picture_map(lum: np.ndarray, scale: Scale, *, contours: tuple[float, 
     plotter = pv.Plotter(off_screen=True, window_size=(total, ph), shape=(1, 2),
                          col_weights=[pw / total, legend_px / total], border=False)
     try:
-        from daylum.viz.plan_map import lookup_table
 
         plotter.set_background("black")
         plotter.subplot(0, 0)

@@ -17,7 +17,7 @@ import numpy as np
 
 from daylum.errors import UsageError
 from daylum.results.gridvalues import GridValues
-from daylum.viz.legend import add_legend
+from daylum.viz.legend import _text, add_legend
 from daylum.viz.palette import Scale, format_level
 from daylum.viz.scene_mesh import SceneMesh
 from daylum.viz.sensor_surface import triangulate
@@ -70,7 +70,6 @@ def import_pyvista(interactive: bool = False):
     try:
         import pyvista as pv
     except ImportError:
-        from daylum.errors import UsageError
 
         raise UsageError("falsecolour pictures are drawn with pyvista (VTK), which is not "
                          "installed: pip install 'daylum[viz]' (or leave the pictures out: "
@@ -164,7 +163,6 @@ def nice_length(x: float) -> float:
 def _plan_annotations(pv, plotter, b, pad: float, font: int) -> None:
     """Dimension lines along the bottom and left of the plan (the extent of the scene and
     grid, in metres), a scale bar and a north arrow (+y is north, Radiance's convention)."""
-    from daylum.viz.legend import _text
 
     (x0, x1), (y0, y1), (_, ztop) = b[0], b[1], b[2]
     z = ztop + 0.05

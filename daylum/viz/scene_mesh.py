@@ -1,9 +1,8 @@
 """Scene geometry for drawing: triangles grouped by what they are made of.
 
 Triangles come from ``daylum.geometry.display_mesh(scene)`` (with ``daylum.geometry.build``
-for the effective material of every surface, instanced copies included); where that is not
-installed, from a minimal fallback here (polygons only, fan triangulation, no instances).
-Each surface is classed by the type of its material:
+for the effective material of every surface, instanced copies included). Each surface is
+classed by the type of its material:
 
 - ``window``: glass, dielectric, interface, trans, trans2, transfunc, transdata, illum, prisms;
 - ``light``: light, glow, spotlight (emitters that are drawn);
@@ -16,6 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from daylum.geometry import build, display_mesh
+from daylum.scene import load
 
 WINDOW_TYPES = frozenset({
     "glass", "dielectric", "interface", "trans", "trans2", "transfunc", "transdata",
@@ -32,7 +34,7 @@ class SceneMesh:
     vertices : (m, 3) float, metres.
     faces : (k, 3) int indices into vertices.
     kind : (k,) str "opaque", "window" or "light" per triangle.
-    source : where the triangles came from ("daylum.geometry.display_mesh" or "fallback").
+    source : where the triangles came from ("daylum.geometry.display_mesh").
     """
 
     vertices: np.ndarray
@@ -53,24 +55,6 @@ def surface_kind(surface) -> str:
                     getattr(surface, "modifier", None))
 
 
-def _fallback_mesh(scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Fan triangulation of every polygon: (vertices, faces, surface index)."""
-    verts, faces, surf = [], [], []
-    base = 0
-    for i, s in enumerate(scene.surfaces):
-        if s.prim.type != "polygon" or len(s.prim.rargs) < 9:
-            continue
-        p = np.asarray(s.prim.rargs, dtype=float).reshape(-1, 3)
-        k = len(p)
-        verts.append(p)
-        faces.extend((base, base + j, base + j + 1) for j in range(1, k - 1))
-        surf.extend([i] * (k - 2))
-        base += k
-    if not verts:
-        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64), np.zeros(0, dtype=np.int64)
-    return np.concatenate(verts), np.array(faces, dtype=np.int64), np.array(surf, dtype=np.int64)
-
-
 def _kind_of(prim_type: str, material) -> str:
     if prim_type == "source":
         return "skip"
@@ -86,21 +70,12 @@ def _kind_of(prim_type: str, material) -> str:
 
 def scene_mesh(scene) -> SceneMesh:
     """Triangles of ``scene`` with a kind per triangle (see the module docstring)."""
-    try:
-        from daylum.geometry import build, display_mesh
-    except ImportError:
-        build = display_mesh = None
-    if display_mesh is not None:
-        # display_mesh's surface index points into build(scene).surfaces (instanced copies
-        # included), whose ``material`` is the effective modifier.
-        geom = build(scene)
-        vertices, faces, surf = display_mesh(scene, geometry=geom)
-        kinds = [_kind_of(gs.kind, gs.material) for gs in geom.surfaces]
-        source = "daylum.geometry.display_mesh"
-    else:
-        vertices, faces, surf = _fallback_mesh(scene)
-        kinds = [surface_kind(s) for s in scene.surfaces]
-        source = "fallback"
+    # display_mesh's surface index points into build(scene).surfaces (instanced copies
+    # included), whose ``material`` is the effective modifier.
+    geom = build(scene)
+    vertices, faces, surf = display_mesh(scene, geometry=geom)
+    kinds = [_kind_of(gs.kind, gs.material) for gs in geom.surfaces]
+    source = "daylum.geometry.display_mesh"
     vertices = np.asarray(vertices, dtype=float)
     faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
     surf = np.asarray(surf, dtype=np.int64)
@@ -112,11 +87,4 @@ def scene_mesh(scene) -> SceneMesh:
 
 def load_scene_mesh(paths: list[str]) -> SceneMesh:
     """Load scene files with daylum.scene and return their drawing mesh."""
-    from daylum.errors import UsageError
-
-    try:
-        from daylum.scene import load
-    except ImportError:
-        raise UsageError("the scene reader (daylum.scene) is not installed in this build; "
-                         "draw without the scene (--no-scene)") from None
     return scene_mesh(load(*paths))
