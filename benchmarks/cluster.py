@@ -123,7 +123,6 @@ def main() -> int:
 
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     from daylum.cluster import dask_runner, worker
     from daylum.cluster.package import pack, rebuild
     from daylum.drivers.runner import Worker

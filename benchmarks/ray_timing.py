@@ -20,7 +20,6 @@ from tests.support.radiance_ref import run_radiance  # noqa: E402
 def time_daylum(work: Path, name: str, r: np.ndarray) -> float:
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     from daylum.trace.integrator import Context
 
     sc = daylum.scene.load(work / f"{name.replace(' ', '_')}.rad")

@@ -105,7 +105,6 @@ def run(args) -> int:
         sensors = read_points(sys.stdin)
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     from daylum.sky.checks import number_warnings
     from daylum.sky.record import SkyRecord, sky_record
 

@@ -16,7 +16,6 @@ import pytest
 
 import daylum.drivers
 import daylum.scene
-import daylum.trace
 from daylum.annual.sky import SUN_OMEGA, hour_sky, hour_sky_text, hourly_skies, perez_radiance
 from daylum.annual.trace import annual_trace, prepare
 from daylum.errors import SceneError, UsageError

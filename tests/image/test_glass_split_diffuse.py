@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 import daylum
-import daylum.trace
+import daylum.drivers
 from tests.support.closed_forms import glass_transmission
 
 LS, HALF = 1e5, 0.25  # sun radiance W/sr/m2, half-angle (degrees)
@@ -49,7 +49,7 @@ def test_both_branches_of_a_split_ray_reach_the_picture(tmp_path):
     expected = T * RHO / np.pi * e1 + R * RHO / np.pi * e2
     org = np.zeros((64, 3))
     dirs = np.tile([1.0, 0, 0], (64, 1))
-    res = daylum.trace.radiance(scene, org, dirs, samples=4, workers=1, direct_only=True,
+    res = daylum.drivers.radiance(scene, org, dirs, samples=4, workers=1, direct_only=True,
                                 cache="off")
     got = res.rgb[:, 1]
     # both walls' light is there in every ray (either alone is 96 % or 4 % of it); what is

@@ -259,7 +259,6 @@ def test_prism_argument_errors_name_file_and_line(tmp_path):
     with the file:line of the material."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     (tmp_path / "redirect.cal").write_text(MIRROR_CAL)
     bad = [("void prism2 pm\n5 coef dx dy dz redirect.cal\n0\n1 .9\n", "at least 9"),
            ("void prism1 pm\n5 coef dx dy nosuch redirect.cal\n0\n1 .9\n", "nosuch")]

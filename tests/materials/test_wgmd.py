@@ -80,7 +80,6 @@ def test_mirror_and_smooth_transmission_with_modifiers(tmp_path, radiance):
     (not light sources) seen by reflection and transmission."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     mat = """void texfunc tx 4 bump 0 0 w.cal 0 0
 void colorfunc cf 4 .5 1 ch w.cal 0 0
 tx WGMDfunc m 13 cf .4 0 0 tx .3 0 0 void 1 0 0 . 0 9 0 0 0 0 0 0 0 0 0"""
@@ -133,7 +132,6 @@ def test_bad_arguments_name_file_and_line(tmp_path, mat, words):
 def test_bad_expression_names_primitive(tmp_path):
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     from daylum.errors import DaylumError
 
     write(tmp_path, {"s.rad": "\nvoid WGMDfunc m 13 void 'novar*2' .1 .1 void 0 0 0 void "

@@ -70,7 +70,6 @@ def test_ies2rad_luminaire_candela_closed_form_and_rtrace(luminaire, radiance):
     """ies2rad luminaire (real ies2rad): daylum lux = I cos / d^2 and = rtrace -I -ab 0."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     sc = daylum.scene.load(luminaire / "room.rad")
     res = daylum.drivers.irradiance(sc, SENSORS, samples=64, direct_only=True, seed=1,
                                   workers=1)
@@ -85,7 +84,6 @@ def test_ies2rad_luminaire_candela_closed_form_and_rtrace(luminaire, radiance):
 def test_luminaire_same_numbers_on_two_workers(luminaire):
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     sc = daylum.scene.load(luminaire / "room.rad")
     kw = dict(samples=16, direct_only=True, seed=5)
     a = daylum.drivers.irradiance(sc, SENSORS, workers=1, **kw)
@@ -128,7 +126,6 @@ floor polygon fl 0 0 12 -1 -1 0  6 -1 0  6 4 0  -1 4 0
 def test_nan_reported_with_modifier_and_line(tmp_path):
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     from daylum.errors import DaylumError
 
     scene = SUN + """
@@ -153,7 +150,6 @@ def test_tilted_luminaire_vs_rtrace(luminaire, radiance):
     the brightdata's own xform words): its candela table turns with it, as in rtrace."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     (luminaire / "tilted.rad").write_text("!xform -rx 35 -rz 20 -t 0 0 3 lum.rad\n")
     sensors = np.array([[0, 0, 0, 0, 0, 1], [1, 0, 0, 0, 0, 1], [2, 1, 0, 0, 0, 1],
                         [0, 2, 0, 0, 0, 1], [-1, -2, 0, 0, 0, 1], [0, -1, 1, 0, 1, 0]], float)
@@ -204,7 +200,6 @@ def test_flat_luminaire_seen_edge_on_gives_no_light(tmp_path):
     pattern divided by the projected area's cosine: positive and finite."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     scene = """
 void brightdata dist 4 flatcorr flat.dat source.cal src_theta 0 1 1
 dist light lum 0 0 3 100 100 100

@@ -33,7 +33,6 @@ def _picture(h=4, w=6, n=10):
 def _trace(tmp_path, scene, rays):
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     (tmp_path / "s.rad").write_text(scene)
     sc = daylum.scene.load(tmp_path / "s.rad")
     return daylum.drivers.radiance(sc, rays[:, :3], rays[:, 3:], samples=1, direct_only=True,

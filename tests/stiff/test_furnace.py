@@ -30,7 +30,6 @@ def test_high_reflectance_furnace_is_unbiased_with_bounded_error(rho, samples):
     reported error stays below 4 % (a heavy tail would show as a huge or unreliable error)."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     res = daylum.drivers.irradiance(daylum.scene.load_text(_scene(rho)), SENSORS,
                                   samples=samples, target_error=0)
     exact = np.array([furnace_lux(rho, L, r, R, s[:3], s[3:]) for s in SENSORS])
@@ -45,7 +44,6 @@ def test_old_bounce_limit_would_truncate():
     evidence that the default limit must be far larger (it is 1000)."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     from daylum.trace.settings import Settings
 
     assert Settings().bounces >= 1000

@@ -18,7 +18,6 @@ CASE = Path(__file__).resolve().parents[2] / "scenes" / "validation" / "12_trans
 def test_trans_window_within_its_error_any_seed(seed):
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     from daylum.results.points import parse_points
 
     rows = [ln.split("\t") for ln in (CASE / "expected.tsv").read_text().splitlines()[1:]]

@@ -36,7 +36,6 @@ def test_same_seed_same_numbers_for_any_workers(tmp_path):
     chunking) give identical results; another seed gives other numbers."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     scene = daylum.scene.load(write_scene(tmp_path, ROOM))
     s = _sensors(5)
     a = daylum.drivers.irradiance(scene, s, samples=64, workers=1, seed=7)
@@ -53,7 +52,6 @@ def test_target_error_is_reached(tmp_path):
     """--target-error samples each sensor until its relative standard error is below it."""
     import daylum.drivers
     import daylum.scene
-    import daylum.trace
     scene = daylum.scene.load(write_scene(tmp_path, ROOM))
     s = _sensors(3)
     r = daylum.drivers.irradiance(scene, s, samples=64, target_error=0.01, workers=1)
