@@ -22,7 +22,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from daylum.drivers.pool import forks, start_pool, stop_pool
+from daylum.drivers import pool
 from daylum.trace.integrator import Context
 
 Task = tuple[np.ndarray, Any]
@@ -105,9 +105,9 @@ class LocalRunner:
         self.pool = None
         self.worker = Worker(scene, ctx)
         if self.nworkers > 1:
-            if forks():
+            if pool.forks():
                 ctx = self.worker.context()
-            self.pool = start_pool(self.nworkers, _init_worker, (scene, ctx))
+            self.pool = pool.start_pool(self.nworkers, _init_worker, (scene, ctx))
 
     def map(self, job: Job, rows: np.ndarray, tasks: Sequence[Task]) -> Iterator:
         """The tasks' results in task order, as they come."""
@@ -118,7 +118,7 @@ class LocalRunner:
 
     def close(self, ok: bool = True) -> None:
 
-        stop_pool(self.pool, ok)
+        pool.stop_pool(self.pool, ok)
         self.pool = None
 
 
