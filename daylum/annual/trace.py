@@ -207,6 +207,108 @@ def hourly_array(shape, out_dir=None) -> np.ndarray:
     return np.lib.format.open_memmap(name, mode="w+", dtype=np.float32, shape=shape)
 
 
+def _checked_sensors(sensors) -> np.ndarray:
+    """Sensors (n, 6) as float64 with unit directions; a UsageError for none, non-finite
+    numbers or a zero direction."""
+    sensors = np.array(sensors, dtype=np.float64).reshape(-1, 6)
+    if len(sensors) == 0:
+        raise UsageError("the sensor grid has no sensor")
+    norm = np.linalg.norm(sensors[:, 3:6], axis=1)
+    if not (np.all(np.isfinite(sensors)) and np.all(norm > 0)):
+        raise UsageError("sensors must be finite numbers with non-zero directions")
+    sensors[:, 3:6] /= norm[:, None]
+    return sensors
+
+
+def _direct_sun(run, sensors, settings, stage, skies, sunny, out_dir) -> np.ndarray:
+    """(H, n) lux of the sun's disc at every sensor and hour (0 where the sun is down), by
+    shadow rays in blocks of sensors (the runner is closed at once on an error)."""
+    H, n = len(skies.up), len(sensors)
+    sun_lux = skies.sun_lux[sunny, None].astype(np.float32)
+    direct = hourly_array((H, n), out_dir)
+    try:
+        for a in range(0, n, BLOCK):
+            rows = sensors[a:a + BLOCK]
+            direct[sunny, a:a + BLOCK] = _sun_rays(run, rows, settings, stage,
+                                                   skies.sun_dir[sunny]) * sun_lux
+    except BaseException:
+        run.close(False)
+        raise
+    return direct
+
+
+def _hours_of_block(C, bins, sky, sun_col, sun_w) -> np.ndarray:
+    """(G, k, hours) lux of a block's coefficients C (G, k, 2, bins + coarse bins) under the
+    hours' skies (hours, bins), with the sun's interreflected light through the pooled
+    indirect coefficients (its coarse bin sun_col and weight sun_w per hour)."""
+    E = _sky_hours(C[..., :bins.n], sky)
+    Ip = C[:, :, 1, bins.n:]  # (G, k, ncoarse)
+    E += Ip[:, :, sun_col] * sun_w[None, None, :]
+    E *= WHITE
+    return E
+
+
+@dataclass
+class _Year:
+    """What every scene's trace of the year shares: the sensors, settings and stage, the
+    hours' skies and sun, and the arrays the results go into."""
+
+    sensors: np.ndarray
+    settings: object
+    stage: Stage
+    probe: np.ndarray
+    skies: object
+    bins: SkyBins
+    on: np.ndarray        # hours with the sun up
+    sunny: np.ndarray     # hours with direct sun
+    sun_col: np.ndarray   # coarse bin of the sun, per hour of ``on``
+    sun_w: np.ndarray     # its weight, per hour of ``on``
+    direct: np.ndarray    # (H, n) the open scene's direct sun
+    illum: np.ndarray     # (H, n) results
+    err: np.ndarray
+    samples: np.ndarray   # (n,) paths per sensor
+    step: object          # progress(paths done)
+    t0: float
+
+
+def _trace_scene(y: _Year, run, hours: np.ndarray, own_sun: bool) -> bool:
+    """Trace one scene (open, or with the shades) for its hours, block by block of sensors,
+    into y.illum and y.err; own_sun: the sun's disc by this scene's own rays (else the open
+    scene's direct sun). Closes the runner. True if every coefficient was zero."""
+    use = np.intersect1d(y.on, hours)
+    pos = np.searchsorted(y.on, use)
+    lit = np.intersect1d(y.sunny, use)
+    sky = y.skies.sky[use]
+    zero = True
+    ok = False
+    try:
+        for a in range(0, len(y.sensors), BLOCK):
+            rows = y.sensors[a:a + BLOCK]
+            acc = _trace_block(run, rows, y.settings, y.stage, y.probe, y.step, y.t0)
+            y.samples[a:a + BLOCK] = np.maximum(y.samples[a:a + BLOCK],
+                                                acc.nb * y.settings.batch)
+            C = acc.means()  # (G, k, 2, nb + ncoarse)
+            if np.any(C):
+                zero = False
+            if len(use) == 0:
+                continue
+            E = _hours_of_block(C, y.bins, sky, y.sun_col[pos], y.sun_w[pos])
+            mean = E.mean(axis=0).T  # (len(use), k)
+            # the sun's disc: the open scene's direct sun, or this scene's own rays
+            if own_sun:
+                sun_part = _sun_rays(run, rows, y.settings, y.stage, y.skies.sun_dir[lit]) * \
+                    y.skies.sun_lux[lit, None].astype(np.float32)
+            else:
+                sun_part = y.direct[lit, a:a + BLOCK]
+            mean[np.searchsorted(use, lit)] += sun_part
+            y.illum[use, a:a + BLOCK] = mean
+            y.err[use, a:a + BLOCK] = (E.std(axis=0, ddof=1) / np.sqrt(GROUPS)).T
+        ok = True
+    finally:
+        run.close(ok)
+    return zero
+
+
 def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: float = 0.2,
                  sky_mf: int = 4, sun_mf: int = 1, shade_fraction: float = 0.02,
                  shade_lux: float = 1000.0, progress=None, runners=None, out_dir=None,
@@ -225,13 +327,7 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
     """
 
     t0 = time.perf_counter()
-    sensors = np.array(sensors, dtype=np.float64).reshape(-1, 6)
-    if len(sensors) == 0:
-        raise UsageError("the sensor grid has no sensor")
-    norm = np.linalg.norm(sensors[:, 3:6], axis=1)
-    if not (np.all(np.isfinite(sensors)) and np.all(norm > 0)):
-        raise UsageError("sensors must be finite numbers with non-zero directions")
-    sensors[:, 3:6] /= norm[:, None]
+    sensors = _checked_sensors(sensors)
     if not 0 <= ground_reflectance <= 1:
         raise UsageError("--ground-reflectance is a fraction between 0 and 1")
     kw.setdefault("samples", SAMPLES)
@@ -253,17 +349,8 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
     scenes = [scene] + ([shade] if shade is not None else [])
     ctxs = [Context(s) for s in scenes]
     # direct sun: the sun rays of every sensor and sunny hour (the open scene's), as tasks
-    sun_lux = skies.sun_lux[sunny, None].astype(np.float32)
-    direct = hourly_array((H, n), out_dir)
     run = runners[0](settings) if runners else LocalRunner(scenes[0], settings, ctxs[0])
-    try:
-        for a in range(0, n, BLOCK):
-            rows = sensors[a:a + BLOCK]
-            direct[sunny, a:a + BLOCK] = _sun_rays(run, rows, settings, stage,
-                                                   skies.sun_dir[sunny]) * sun_lux
-    except BaseException:
-        run.close(False)
-        raise
+    direct = _direct_sun(run, sensors, settings, stage, skies, sunny, out_dir)
     shaded = np.zeros(H, bool)
     if shade is not None:
         m = n if rule_sensors is None else rule_sensors
@@ -282,43 +369,14 @@ def annual_trace(scene, sensors, weather, *, shade=None, ground_reflectance: flo
         if progress is not None:
             progress(done[0], total[0])
 
+    year = _Year(sensors, settings, stage, probe, skies, bins, on, sunny, sun_col, sun_w,
+                 direct, illum, err, samples, step, t0)
     zero = True
     for si, (sc, ctx) in enumerate(zip(scenes, ctxs)):
-        hours = np.flatnonzero(shaded) if si == 1 else np.flatnonzero(~shaded)
-        use = np.intersect1d(on, hours)
-        pos = np.searchsorted(on, use)
-        lit = np.intersect1d(sunny, use)
         if si > 0:
             run = runners[si](settings) if runners else LocalRunner(sc, settings, ctx)
-        ok = False
-        try:
-            for a in range(0, n, BLOCK):
-                rows = sensors[a:a + BLOCK]
-                acc = _trace_block(run, rows, settings, stage, probe, step, t0)
-                samples[a:a + BLOCK] = np.maximum(samples[a:a + BLOCK], acc.nb * batch)
-                C = acc.means()  # (G, k, 2, nb + ncoarse)
-                if np.any(C):
-                    zero = False
-                if len(use) == 0:
-                    continue
-                E = _sky_hours(C[..., :bins.n], skies.sky[use])
-                # the sun's interreflected light through the pooled indirect coefficients
-                Ip = C[:, :, 1, bins.n:]  # (G, k, ncoarse)
-                E += Ip[:, :, sun_col[pos]] * sun_w[pos][None, None, :]
-                E *= WHITE
-                mean = E.mean(axis=0).T  # (len(use), k)
-                # the sun's disc: the open scene's direct sun, or this scene's own rays
-                if si == 0:
-                    sun_part = direct[lit, a:a + BLOCK]
-                else:
-                    sun_part = _sun_rays(run, rows, settings, stage, skies.sun_dir[lit]) * \
-                        skies.sun_lux[lit, None].astype(np.float32)
-                mean[np.searchsorted(use, lit)] += sun_part
-                illum[use, a:a + BLOCK] = mean
-                err[use, a:a + BLOCK] = (E.std(axis=0, ddof=1) / np.sqrt(GROUPS)).T
-            ok = True
-        finally:
-            run.close(ok)
+        hours = np.flatnonzero(shaded) if si == 1 else np.flatnonzero(~shaded)
+        zero &= _trace_scene(year, run, hours, own_sun=si > 0)
     warns = []
     if zero and not any(np.any(direct[h]) for h in sunny):
         warns.append("no daylight reaches any sensor: the scene has no opening to the sky "
