@@ -93,7 +93,7 @@ def run(args) -> int:
     from daylum.commands.options import tracing_settings
     from daylum.errors import UsageError
     from daylum.fileio import check_output, write_output
-    from daylum.results.grid_output import bounce_policy, format_grid, summary_line
+    from daylum.results.grid_output import format_grid
     from daylum.results.points import read_points
 
     check_output(args.output)
@@ -104,30 +104,10 @@ def run(args) -> int:
             raise UsageError("give --points FILE or pipe sensor points on standard input")
         sensors = read_points(sys.stdin)
     import daylum.drivers
-    import daylum.scene
     from daylum.sky.checks import number_warnings
-    from daylum.sky.record import SkyRecord, sky_record
 
     fmt = args.format or "lux"
-    kw = {"allow_exec": True} if args.allow_exec else {}
-    df = None
-    if args.daylight_factor:  # daylum.sky: the scene with a CIE overcast sky instead of its own
-        if fmt == "rgb" or (args.scheduler or os.environ.get("DAYLUM_SCHEDULER", "")
-                            ).strip() not in ("", "local"):
-            raise UsageError("--daylight-factor gives percentages (--format lux or tsv) and "
-                             "runs on this machine only (no --scheduler)")
-        from daylum.sky.daylight import daylight_factor_scene
-
-        scene, df, notes = daylight_factor_scene(args.scene, ground_reflectance=(
-            args.ground_reflectance), **kw)
-        for note in notes:
-            print(f"daylum grid: {note}", file=sys.stderr)
-        sky = SkyRecord(f"daylum daylight-factor sky: CIE overcast (Moon & Spencer), ground "
-                        f"reflectance {args.ground_reflectance:g}", df.outside_lux,
-                        df.outside_lux, None)
-    else:
-        scene = daylum.scene.load(*args.scene, **kw)
-        sky = sky_record(scene)
+    scene, df, sky = _scene_and_sky(args, fmt)
     # what 'daylum check' warns of and changes the numbers (our DF sky replaces the scene's)
     for w in number_warnings(scene, sky=df is None):
         print(f"daylum grid: warning: {w}", file=sys.stderr)
@@ -173,22 +153,56 @@ def run(args) -> int:
     write_output(args.output, text)
     for w in _target_warnings(res, values, errors):
         print(f"daylum grid: warning: {w}", file=sys.stderr)
-    if not args.quiet and df is not None:
-        from daylum.sky.daylight import daylight_factor_summary
-
-        print(daylight_factor_summary(values, errors, res.seconds, df.outside_lux)
-              + f"; {bounce_policy(res.settings)}", file=sys.stderr)
-    elif not args.quiet:
-        line = summary_line(res.lux, lux_err, res.seconds, bounce_policy(res.settings))
-        if res.settings.get("cache_records"):
-            line += f", irradiance cache of {res.settings['cache_records']} records"
-        print(line, file=sys.stderr)
+    if not args.quiet:
+        print(_summary(res, values, errors, lux_err, df), file=sys.stderr)
     from daylum.results.target import unmet_target
 
     note = unmet_target(res.lux, lux_err, res.settings.get("target_error", 0), res.samples)
     if note:
         print(f"daylum grid: warning: {note}", file=sys.stderr)
     return 0
+
+
+def _scene_and_sky(args, fmt: str):
+    """(scene, daylight-factor sky or None, SkyRecord): the scene as given, or with a CIE
+    overcast sky in place of its own for --daylight-factor."""
+    import daylum.scene
+    from daylum.errors import UsageError
+    from daylum.sky.record import SkyRecord, sky_record
+
+    kw = {"allow_exec": True} if args.allow_exec else {}
+    if not args.daylight_factor:
+        scene = daylum.scene.load(*args.scene, **kw)
+        return scene, None, sky_record(scene)
+    if fmt == "rgb" or (args.scheduler or os.environ.get("DAYLUM_SCHEDULER", "")
+                        ).strip() not in ("", "local"):
+        raise UsageError("--daylight-factor gives percentages (--format lux or tsv) and "
+                         "runs on this machine only (no --scheduler)")
+    from daylum.sky.daylight import daylight_factor_scene
+
+    scene, df, notes = daylight_factor_scene(args.scene, ground_reflectance=(
+        args.ground_reflectance), **kw)
+    for note in notes:
+        print(f"daylum grid: {note}", file=sys.stderr)
+    sky = SkyRecord(f"daylum daylight-factor sky: CIE overcast (Moon & Spencer), ground "
+                    f"reflectance {args.ground_reflectance:g}", df.outside_lux,
+                    df.outside_lux, None)
+    return scene, df, sky
+
+
+def _summary(res, values, errors, lux_err, df) -> str:
+    """The one summary line on standard error."""
+    from daylum.results.grid_output import bounce_policy, summary_line
+
+    if df is not None:
+        from daylum.sky.daylight import daylight_factor_summary
+
+        return (daylight_factor_summary(values, errors, res.seconds, df.outside_lux)
+                + f"; {bounce_policy(res.settings)}")
+    line = summary_line(res.lux, lux_err, res.seconds, bounce_policy(res.settings))
+    if res.settings.get("cache_records"):
+        line += f", irradiance cache of {res.settings['cache_records']} records"
+    return line
 
 
 def _target_warnings(res, values, errors) -> list[str]:
