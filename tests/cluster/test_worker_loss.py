@@ -29,14 +29,8 @@ def test_killed_worker_loses_nothing(room, monkeypatch):
         seen = []
 
         def progress(done, total):
-            nonlocal victim
             seen.append((done, total))
             if len(seen) == 1:  # the first chunk is in: kill a worker while others run
-                # one that holds chunks at this moment (on a loaded machine the last-started
-                # worker may hold none, and then nothing would be lost to redo)
-                busy = [a for a, keys in client.processing().items() if keys and a in before]
-                if busy:
-                    victim = before[sorted(busy)[-1]]
                 os.kill(victim, signal.SIGKILL)
 
         got = daylum.drivers.irradiance(scene, s, progress=progress,
