@@ -19,7 +19,8 @@ def test_killed_worker_loses_nothing(room, monkeypatch):
 
     scene = daylum.scene.load(room)
     s = room_sensors(6)
-    kw = dict(samples=32, bounces=1, seed=3, target_error=0)
+    # many bounces: chunks long enough that the victim holds some when it dies
+    kw = dict(samples=32, bounces=1000, seed=3, target_error=0)
     monkeypatch.setattr(grid, "CHUNK_LANES", 2 * 64)  # 2 sensors per chunk: 18 chunks
     ref = daylum.drivers.irradiance(scene, s, workers=1, **kw)
     cluster, client = start_cluster()
