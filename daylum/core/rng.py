@@ -116,11 +116,6 @@ def uniform(keys: np.ndarray, dim: Dim, index: int = 0, comp: int = 0) -> np.nda
     return x
 
 
-def uniform2(keys: np.ndarray, dim: Dim, index: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """Components 0 and 1 of decision ``dim``: two independent uniform arrays."""
-    return uniform(keys, dim, index, 0), uniform(keys, dim, index, 1)
-
-
 _R2 = 1.32471795724474602596  # plastic number: R2 low-discrepancy sequence
 
 

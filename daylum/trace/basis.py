@@ -235,8 +235,6 @@ class Stage:
     ``daylum.drivers.coefficients``, carries it to :func:`basis_chunk`)."""
 
     bins: SkyBins
-    kind: str = "basis"
-    cache: object = None
     #: coarse bins where the indirect coefficients are pooled as well (for the sun)
     sun_bins: object = None
     #: (h, 3) sun directions: the task is the sun rays of its sensors (sun_transmittance)
