@@ -30,7 +30,6 @@ from daylum.materials.families import EMIT, LOBES, MIXTURE, PASS
 from daylum.materials.resolve import choose as choose_mixtures
 from daylum.materials.resolve import pattern_and_normal
 from daylum.materials.table import compile_materials
-from daylum.materials.ward import Lobes
 from daylum.trace import antimatter
 from daylum.trace.emission import distant_hits, emitter_hits
 from daylum.trace.medium import advance
@@ -55,13 +54,6 @@ def _sensor_eval(n):
     def evalf(wi, sel):
         c = np.maximum(dot(wi, n[sel]), 0.0)
         return np.repeat(c[:, None], 3, axis=1), c / np.pi
-
-    return evalf
-
-
-def _lobes_eval(lob: Lobes):
-    def evalf(wi, sel):
-        return lob.eval(wi, sel)
 
     return evalf
 
